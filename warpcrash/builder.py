@@ -5,7 +5,7 @@
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import warp as wp
@@ -43,9 +43,17 @@ class Part:
 class RigidWall:
     wid: int
     point: tuple
-    normal: tuple
+    normal: tuple  # plane normal (allowed side) or axis of a solid
     nodes: np.ndarray | None  # node ids; None = all nodes
     friction: float = 0.0
+    kind: str = "planar"  # planar, cylinder, prism
+    e1: tuple = (1.0, 0.0, 0.0)  # prism profile u axis (normal to the axis)
+    radius: float = 0.0
+    length: float = 0.0
+    profile: list = field(default_factory=list)  # prism half-planes (n_u, n_v, c), n unit outward
+    mass: float = 0.0  # moving planar wall
+    velocity: tuple = (0.0, 0.0, 0.0)
+    outline: np.ndarray | None = None  # prism profile vertices (u, v), for output and export
 
 
 @dataclass
@@ -356,36 +364,108 @@ class ModelBuilder:
         self.gravity = (float(gx), float(gy), float(gz))
         self.gravity_lcid = lcid
 
-    def add_rigid_wall(self, wid: int, point, normal, nodes="all", friction: float = 0.0) -> int:
-        """*RIGIDWALL_PLANAR: infinite stonewall through ``point``, ``normal`` towards the allowed side."""
+    def add_rigid_wall(self, wid: int, point, normal, nodes="all", friction: float = 0.0,
+                       mass: float = 0.0, velocity: float = 0.0) -> int:
+        """*RIGIDWALL_PLANAR: infinite stonewall through ``point``, ``normal`` towards the allowed side.
+        ``mass`` > 0: *RIGIDWALL_PLANAR_MOVING, a wall of that mass [kg] moving along its normal
+        with initial speed ``velocity`` [mm/ms] (positive: towards the allowed side)."""
+        key = "*RIGIDWALL_PLANAR" + ("_MOVING" if mass else "")
+        n = self._wall_axis(wid, key, normal)
+        if mass < 0.0:
+            raise InputError(f"{key} {wid}: mass must be >= 0")
+        return self._add_wall(RigidWall(wid, tuple(point), n, self._nodes_of(nodes, key), friction, mass=float(mass),
+                                        velocity=tuple(float(velocity) * np.asarray(n))), key)
+
+    def add_rigid_wall_cylinder(self, wid: int, base, axis, radius: float, length: float, nodes="all",
+                                friction: float = 0.0) -> int:
+        """*RIGIDWALL_GEOMETRIC_CYLINDER: a solid rigid cylinder (a bollard) from ``base`` along
+        ``axis`` over ``length``, of ``radius`` [mm]; the slave nodes stay outside."""
+        key = "*RIGIDWALL_GEOMETRIC_CYLINDER"
+        n = self._wall_axis(wid, key, axis)
+        if radius <= 0.0 or length <= 0.0:
+            raise InputError(f"{key} {wid}: radius and length must be > 0")
+        return self._add_wall(RigidWall(wid, tuple(base), n, self._nodes_of(nodes, key), friction, kind="cylinder",
+                                        radius=float(radius), length=float(length)), key)
+
+    def add_rigid_wall_prism(self, wid: int, base, axis, e1, profile, length: float, nodes="all",
+                             friction: float = 0.0, keyword: str = "*RIGIDWALL_GEOMETRIC_PRISM") -> int:
+        """A solid rigid prism: the convex polygon ``profile`` [(u, v), ...] (mm, in the plane of
+        ``e1`` and ``axis`` x ``e1`` through ``base``) extruded along ``axis`` over ``length``: a
+        curb, a speed bump, a box (*RIGIDWALL_GEOMETRIC_PRISM). Slave nodes stay outside."""
+        n = self._wall_axis(wid, keyword, axis)
+        u = np.asarray(e1, np.float64)
+        u = u - np.dot(u, n) * np.asarray(n)
+        if np.linalg.norm(u) < 1e-9:
+            raise InputError(f"{keyword} {wid}: profile axis e1 is parallel to the extrusion axis")
+        u = u / np.linalg.norm(u)
+        P = np.asarray(profile, np.float64).reshape(-1, 2)
+        if len(P) < 3 or length <= 0.0:
+            raise InputError(f"{keyword} {wid}: needs a profile of >= 3 points and length > 0")
+        area2 = np.sum(P[:, 0] * np.roll(P[:, 1], -1) - np.roll(P[:, 0], -1) * P[:, 1])
+        if area2 < 0.0:
+            P = P[::-1]
+        hp = []
+        for k in range(len(P)):
+            a, b2 = P[k], P[(k + 1) % len(P)]
+            e = b2 - a
+            if np.linalg.norm(e) == 0.0:
+                raise InputError(f"{keyword} {wid}: profile point {k} is repeated")
+            nrm = np.array([e[1], -e[0]]) / np.linalg.norm(e)  # outward of a counter-clockwise polygon
+            c = float(nrm @ a)
+            if np.any(P @ nrm > c + 1e-9 * max(1.0, np.abs(P).max())):
+                raise InputError(f"{keyword} {wid}: the profile is not convex (split it into convex prisms)")
+            hp.append((float(nrm[0]), float(nrm[1]), c))
+        return self._add_wall(RigidWall(wid, tuple(base), n, self._nodes_of(nodes, keyword), friction, kind="prism",
+                                        e1=tuple(u), length=float(length), profile=hp, outline=P), keyword)
+
+    def _wall_axis(self, wid, key, normal) -> tuple:
         n = np.asarray(normal, dtype=np.float64)
-        if np.linalg.norm(n) == 0.0:
-            raise InputError(f"*RIGIDWALL_PLANAR {wid}: normal has zero length")
-        if friction < 0.0:
-            raise InputError(f"*RIGIDWALL_PLANAR {wid}: friction must be >= 0")
+        if n.shape != (3,) or np.linalg.norm(n) == 0.0:
+            raise InputError(f"{key} {wid}: normal/axis has zero length")
+        return tuple(n / np.linalg.norm(n))
+
+    def _add_wall(self, wall: RigidWall, key: str) -> int:
+        if wall.friction < 0.0:
+            raise InputError(f"{key} {wall.wid}: friction must be >= 0")
         if len(self.walls) >= 31:
-            raise InputError(f"*RIGIDWALL_PLANAR {wid}: at most 31 planar walls")
-        self.walls.append(RigidWall(wid, tuple(point), tuple(n / np.linalg.norm(n)), self._nodes_of(nodes, "*RIGIDWALL_PLANAR"), friction))
-        return wid
+            raise InputError(f"{key} {wall.wid}: at most 31 rigid walls")
+        if any(w.wid == wall.wid for w in self.walls):
+            raise InputError(f"{key} {wall.wid}: wall id used twice")
+        self.walls.append(wall)
+        return wall.wid
 
     def add_contact(self, cid: int, kind: str = "single_surface", parts=None, slave_nodes=None, master_parts=None,
-                    friction: float = 0.0, sofscl: float = 0.1) -> int:
-        """Penalty contact (SOFT = 1): ``kind`` 'single_surface' (*CONTACT_AUTOMATIC_SINGLE_SURFACE:
-        every node and segment of ``parts``) or 'nodes_to_surface' (*CONTACT_AUTOMATIC_NODES_TO_SURFACE:
-        ``slave_nodes`` (ids, {'set': sid}) against the segments of ``master_parts``). Segments: shell
-        quads (both sides, offset by half the thickness) and exterior solid faces."""
+                    friction: float = 0.0, sofscl: float = 0.1, fd: float | None = None, dc: float = 0.0,
+                    vdc: float = 0.0, soft: int = 1, slsfac: float = 0.1, sfs: float = 1.0, sfm: float = 1.0) -> int:
+        """Penalty contact: ``kind`` 'single_surface' (*CONTACT_AUTOMATIC_SINGLE_SURFACE: every node and
+        segment of ``parts``) or 'nodes_to_surface' (*CONTACT_AUTOMATIC_NODES_TO_SURFACE: ``slave_nodes``
+        (ids, {'set': sid}) against the segments of ``master_parts``). Segments: shell quads (both
+        sides, offset by half the thickness) and exterior solid faces.
+
+        ``friction`` FS and ``fd`` FD (default FS) with decay ``dc`` DC [ms/mm]: mu = FD + (FS - FD)
+        exp(-DC |v_rel|); ``vdc`` VDC viscous damping in percent of critical; ``soft`` 1 (SOFSCL
+        m*/dt^2) or 0 (SLSFAC x SFS/SFM x bulk-modulus stiffness)."""
+        key = f"*CONTACT {cid}"
         if kind not in ("single_surface", "nodes_to_surface"):
-            raise InputError(f"*CONTACT {cid}: kind {kind!r} unknown (single_surface, nodes_to_surface)")
-        if friction < 0.0 or sofscl <= 0.0:
-            raise InputError(f"*CONTACT {cid}: friction must be >= 0 and SOFSCL > 0")
+            raise InputError(f"{key}: kind {kind!r} unknown (single_surface, nodes_to_surface)")
+        fd = friction if fd is None else fd
+        if friction < 0.0 or fd < 0.0 or dc < 0.0:
+            raise InputError(f"{key}: friction FS, FD and decay DC must be >= 0")
+        if sofscl <= 0.0 or slsfac <= 0.0 or sfs <= 0.0 or sfm <= 0.0:
+            raise InputError(f"{key}: SOFSCL, SLSFAC, SFS and SFM must be > 0")
+        if not (0.0 <= vdc < 100.0):
+            raise InputError(f"{key}: VDC = {vdc} must lie in [0, 100) percent of critical damping")
+        if soft not in (0, 1):
+            raise InputError(f"{key}: SOFT = {soft} is not supported (0 or 1)")
         if kind == "single_surface" and not parts:
             raise InputError(f"*CONTACT_AUTOMATIC_SINGLE_SURFACE {cid}: needs parts")
         if kind == "nodes_to_surface" and (slave_nodes is None or not master_parts):
             raise InputError(f"*CONTACT_AUTOMATIC_NODES_TO_SURFACE {cid}: needs slave nodes and master parts")
         self.contacts.append(dict(cid=cid, kind=kind, parts=None if parts is None else [int(p) for p in parts],
-                                  slave=None if slave_nodes is None else self._nodes_of(slave_nodes, f"*CONTACT {cid}"),
+                                  slave=None if slave_nodes is None else self._nodes_of(slave_nodes, key),
                                   master=None if master_parts is None else [int(p) for p in master_parts],
-                                  friction=float(friction), sofscl=float(sofscl)))
+                                  friction=float(friction), fd=float(fd), dc=float(dc), vdc=float(vdc), soft=int(soft),
+                                  sofscl=float(sofscl), slsfac=float(slsfac), sfs=float(sfs), sfm=float(sfm)))
         return cid
 
     def add_history_nodes(self, nids) -> None:
@@ -584,14 +664,24 @@ class ModelBuilder:
         # walls
         wall_mask = np.zeros(nn, np.int32)
         for w, wall in enumerate(self.walls):
-            idx = np.arange(nn) if wall.nodes is None else node_index(wall.nodes, f"*RIGIDWALL_PLANAR {wall.wid}")
+            idx = np.arange(nn) if wall.nodes is None else node_index(wall.nodes, f"*RIGIDWALL {wall.wid}")
             wall_mask[idx] |= 1 << w
         nw = max(len(self.walls), 1)
         wall_point = np.zeros((nw, 3))
         wall_normal = np.tile([0.0, 0.0, 1.0], (nw, 1))
-        wall_mu = np.zeros(nw, np.float32)
+        wall_e1 = np.tile([1.0, 0.0, 0.0], (nw, 1))
+        wall_mu, wall_radius, wall_length, wall_mass = (np.zeros(nw, np.float32) for _ in range(4))
+        wall_kind, hp_start, hp_count = (np.zeros(nw, np.int32) for _ in range(3))
+        wall_v0 = np.zeros((nw, 3))
+        hp = []
+        kinds = {"planar": 0, "cylinder": 1, "prism": 2}
         for w, wall in enumerate(self.walls):
             wall_point[w], wall_normal[w], wall_mu[w] = wall.point, wall.normal, wall.friction
+            wall_kind[w], wall_e1[w], wall_radius[w], wall_length[w] = kinds[wall.kind], wall.e1, wall.radius, wall.length
+            wall_mass[w], wall_v0[w] = wall.mass, wall.velocity
+            hp_start[w], hp_count[w] = len(hp), len(wall.profile)
+            hp.extend(wall.profile)
+        hp = np.asarray(hp if hp else [(0.0, 0.0, 0.0)], np.float32)
 
         history = node_index(self.history_nodes, "*DATABASE_HISTORY_NODE") if self.history_nodes else np.zeros(0, np.int64)
         gcurve = curve_idx(self.gravity_lcid, "*LOAD_BODY")
@@ -819,7 +909,7 @@ class ModelBuilder:
             raise InputError("*CONTROL_TIMESTEP: a model without elements needs a maximum time step (dt_max)")
 
         arr = lambda a, dt: wp.array(a, dtype=dt, device=d)  # noqa: E731
-        contacts = self._contact_interfaces(d, node_ids, xyz, node_index, part_index, hex_nodes, hex_part, sh_nodes, sh_part, sh_t)
+        contacts = self._contact_interfaces(d, node_ids, xyz, node_index, part_ids, part_index, hex_nodes, hex_part, vol.numpy() if nh else np.zeros(0), sh_nodes, sh_part, sh_t)
         model = Model(
             device=d,
             units=self.units,
@@ -865,6 +955,15 @@ class ModelBuilder:
             wall_normal=arr(wall_normal, wp.vec3d),
             wall_mu=arr(wall_mu, float),
             wall_mask=arr(wall_mask, int),
+            wall_kind=arr(wall_kind, int),
+            wall_e1=arr(wall_e1, wp.vec3d),
+            wall_radius=arr(wall_radius, float),
+            wall_length=arr(wall_length, float),
+            wall_mass=arr(wall_mass, float),
+            wall_v0=wall_v0,
+            wall_hp=arr(hp, wp.vec3),
+            wall_hp_start=arr(hp_start, int),
+            wall_hp_count=arr(hp_count, int),
             history_nodes=np.asarray(history, np.int64),
             inertia=arr(inertia.astype(np.float32) if (nsh + nbm) else np.zeros(1, np.float32), float),
             load_index=arr(load_index, int),
@@ -906,7 +1005,7 @@ class ModelBuilder:
         )
         return model
 
-    def _contact_interfaces(self, d, node_ids, xyz, node_index, part_index, hex_nodes, hex_part, sh_nodes, sh_part, sh_t):
+    def _contact_interfaces(self, d, node_ids, xyz, node_index, part_ids, part_index, hex_nodes, hex_part, hex_vol, sh_nodes, sh_part, sh_t):
         """Device data of each contact interface: slave nodes, segments, thickness offsets."""
         from .io.surface import HEX_FACES
         from .model import ContactInterface
@@ -916,6 +1015,36 @@ class ModelBuilder:
         shell_half = np.zeros(nn)
         if len(sh_nodes):
             np.maximum.at(shell_half, sh_nodes.reshape(-1), np.repeat(0.5 * sh_t, 4))
+        # SOFT = 0 stiffness of every shell and exterior solid face: K A / max diagonal (shells),
+        # K A^2 / V (solids), K = E / (3 (1 - 2 nu)) the bulk modulus of the part's material
+        bulk = np.zeros(len(part_ids))
+        for i, pid in enumerate(part_ids):
+            prm = self.materials[self.parts[int(pid)].mid].params
+            if "e" in prm:
+                bulk[i] = prm["e"] / (3.0 * (1.0 - 2.0 * prm.get("pr", 0.0)))
+
+        def quad_area_diag(q):
+            P = xyz[q]
+            d1, d2 = P[:, 2] - P[:, 0], P[:, 3] - P[:, 1]
+            return 0.5 * np.linalg.norm(np.cross(d1, d2), axis=1), np.maximum(np.linalg.norm(d1, axis=1), np.linalg.norm(d2, axis=1))
+
+        sh_k = np.zeros(len(sh_nodes))
+        if len(sh_nodes):
+            A, dg = quad_area_diag(sh_nodes)
+            sh_k = bulk[sh_part] * A / np.maximum(dg, 1e-30)
+        all_faces = hex_nodes[:, HEX_FACES].reshape(-1, 4) if len(hex_nodes) else np.zeros((0, 4), np.int64)
+        face_k = np.zeros(len(all_faces))
+        if len(all_faces):
+            A, _ = quad_area_diag(all_faces)
+            face_k = np.repeat(bulk[hex_part] / np.maximum(hex_vol, 1e-30), 6) * A * A
+        # a node's own stiffness: the mean over its shells and solid faces
+        node_k_sum = np.zeros(nn)
+        node_k_cnt = np.zeros(nn)
+        for conn, k in ((sh_nodes, sh_k), (all_faces, face_k)):
+            if len(conn):
+                np.add.at(node_k_sum, conn.reshape(-1), np.repeat(k, 4))
+                np.add.at(node_k_cnt, conn.reshape(-1), 1.0)
+        node_k = np.divide(node_k_sum, node_k_cnt, out=np.zeros(nn), where=node_k_cnt > 0)
         for c in self.contacts:
             cid = c["cid"]
             mparts = c["parts"] if c["kind"] == "single_surface" else c["master"]
@@ -924,17 +1053,19 @@ class ModelBuilder:
                 if p not in part_index:
                     raise InputError(f"*CONTACT {cid}: part {p} is not defined")
                 pidx.append(part_index[p])
-            segs, half, two, elem = [], [], [], []
+            segs, half, two, elem, segk = [], [], [], [], []
             if len(sh_nodes):
                 sel = np.isin(sh_part, pidx)
                 segs.append(sh_nodes[sel])
                 half.append(0.5 * sh_t[sel])
                 two.append(np.ones(int(sel.sum()), np.int32))
                 elem.append(np.nonzero(sel)[0])
+                segk.append(sh_k[sel])
             if len(hex_nodes):
                 sel = np.isin(hex_part, pidx)
                 faces = hex_nodes[sel][:, HEX_FACES].reshape(-1, 4)
                 face_elem = np.repeat(np.nonzero(sel)[0], 6)
+                fk = face_k.reshape(-1, 6)[sel].reshape(-1)
                 allf = hex_nodes[:, HEX_FACES].reshape(-1, 4)
                 key_all = np.sort(allf, axis=1)
                 uk, cnt = np.unique(key_all, axis=0, return_counts=True)
@@ -942,6 +1073,7 @@ class ModelBuilder:
                 outer = np.array([tuple(k) not in shared for k in np.sort(faces, axis=1)], bool) if len(faces) else np.zeros(0, bool)
                 segs.append(faces[outer])
                 elem.append(-1 - face_elem[outer])
+                segk.append(fk[outer])
                 half.append(np.zeros(int(outer.sum())))
                 two.append(np.zeros(int(outer.sum()), np.int32))
             seg = np.concatenate(segs).astype(np.int32) if segs else np.zeros((0, 4), np.int32)
@@ -955,8 +1087,12 @@ class ModelBuilder:
             size = np.linalg.norm(P[:, 2] - P[:, 0], axis=1).max()
             hmax = float(np.concatenate(half).max()) + float(shell_half[slave].max()) if len(slave) else 0.0
             radius = 0.5 * size + hmax + 0.5 * size
+            scale = c["slsfac"]
             out.append(ContactInterface(
                 cid=cid, kind=c["kind"], friction=c["friction"], sofscl=c["sofscl"], radius=float(radius),
+                soft=c["soft"], fd=c["fd"], dc=c["dc"], vdc=c["vdc"],
+                seg_k=wp.array((scale * c["sfm"] * np.concatenate(segk)).astype(np.float32), dtype=float, device=d),
+                slave_k=wp.array((scale * c["sfs"] * node_k[slave]).astype(np.float32), dtype=float, device=d),
                 slave_nodes=wp.array(slave.astype(np.int32), dtype=int, device=d),
                 slave_half_thick=wp.array(shell_half[slave].astype(np.float32), dtype=float, device=d),
                 seg_nodes=wp.array(seg, dtype=int, device=d),

@@ -14,6 +14,8 @@ import warp as wp
 from .kernels.common import mat34, vec6
 from .kernels.shell_bt import vec5
 
+WALL_REDUCE_WIDTH = 256  # nodes -> 256 partial sums per wall -> 1 (moving walls)
+
 
 @dataclass
 class UnitSystem:
@@ -66,7 +68,7 @@ class ContactInterface:
 
     cid: int
     kind: str
-    friction: float
+    friction: float  # FS, static Coulomb coefficient
     sofscl: float
     radius: float  # broad-phase reach [mm]
     slave_nodes: wp.array
@@ -76,6 +78,12 @@ class ContactInterface:
     seg_two_sided: wp.array  # 1: shell (both sides), 0: solid face (outward normal)
     seg_elem: wp.array  # element of the segment: shell index, or -1 - hex index
     origin: tuple  # float32 broad-phase frame origin [mm]
+    seg_k: wp.array = None  # SOFT = 0 segment stiffness [kN/mm]
+    slave_k: wp.array = None  # SOFT = 0 slave node stiffness [kN/mm] (0: none, the segment's is used)
+    soft: int = 1
+    fd: float = 0.0  # dynamic Coulomb coefficient
+    dc: float = 0.0  # exponential decay coefficient [ms/mm]
+    vdc: float = 0.0  # viscous damping, percent of critical
 
 
 @dataclass
@@ -131,12 +139,21 @@ class Model:
     # loads
     gravity: tuple
     gravity_curve: int
-    # rigid walls (stonewalls)
+    # analytic rigid walls (kernels.rigid_wall): plane, cylinder, prism; planar walls may move
     wall_ids: np.ndarray
-    wall_point: wp.array  # vec3d
-    wall_normal: wp.array  # unit vec3d
+    wall_point: wp.array  # vec3d: point of the plane / base point of the solid
+    wall_normal: wp.array  # unit vec3d: plane normal (allowed side) / axis of the solid
     wall_mu: wp.array  # Coulomb friction
     wall_mask: wp.array  # per node bit w: node is slave of wall w
+    wall_kind: wp.array  # 0 plane, 1 cylinder, 2 prism
+    wall_e1: wp.array  # unit vec3d, profile u axis of prisms
+    wall_radius: wp.array  # cylinder radius [mm]
+    wall_length: wp.array  # solid length along the axis [mm]
+    wall_mass: wp.array  # moving planar wall mass [kg] (0: fixed)
+    wall_v0: np.ndarray  # (n_wall, 3) initial wall velocity [mm/ms]
+    wall_hp: wp.array  # prism profile half-planes (n_u, n_v, c), vec3
+    wall_hp_start: wp.array
+    wall_hp_count: wp.array
     # history nodes
     history_nodes: np.ndarray  # host node indices
     # rotational degrees of freedom and nodal loads
@@ -181,6 +198,7 @@ class Model:
     contacts: list = field(default_factory=list)  # ContactInterface
     curves: object = None  # kernels.common.CurveTable over c_start, c_count, cx, cy
     mats: object = None  # kernels.materials.MaterialTable over mat_law, mat_params, mat_curve
+    walls: object = None  # kernels.rigid_wall.WallTable over the wall_* arrays
     source: object = None  # the ModelBuilder this model was finalized from (host; for deck export)
 
     def __post_init__(self):
@@ -191,6 +209,13 @@ class Model:
         self.curves.start, self.curves.count, self.curves.x, self.curves.y = self.c_start, self.c_count, self.cx, self.cy
         self.mats = MaterialTable()
         self.mats.law, self.mats.params, self.mats.curve = self.mat_law, self.mat_params, self.mat_curve
+        from .kernels.rigid_wall import WallTable
+
+        self.walls = WallTable()
+        w = self.walls
+        w.kind, w.point, w.axis, w.e1, w.radius, w.length = (self.wall_kind, self.wall_point, self.wall_normal,
+                                                             self.wall_e1, self.wall_radius, self.wall_length)
+        w.mu, w.mass, w.hp, w.hp_start, w.hp_count = self.wall_mu, self.wall_mass, self.wall_hp, self.wall_hp_start, self.wall_hp_count
 
     @property
     def node_count(self) -> int:
@@ -264,6 +289,12 @@ class Model:
             ext_pending=wp.zeros(nn, dtype=wp.float64, device=d),
             damp_pending=wp.zeros(nn, dtype=wp.float64, device=d),
             wall_force=wp.zeros((max(len(self.wall_ids), 1), nn), dtype=wp.vec3, device=d),
+            wall_disp=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.vec3d, device=d),
+            wall_vel=wp.array(self.wall_v0.astype(np.float64), dtype=wp.vec3d, device=d),
+            wall_partial=wp.zeros((max(len(self.wall_ids), 1), WALL_REDUCE_WIDTH), dtype=wp.vec3, device=d),
+            wall_work=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.float64, device=d),
+            wall_pending=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.float64, device=d),
+            wall_ke=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.float64, device=d),
             stress=wp.zeros(nh, dtype=vec6, device=d),
             eps_p=wp.zeros(nh, dtype=float, device=d),
             hg_stress=wp.zeros(nh, dtype=mat34, device=d),
@@ -305,6 +336,14 @@ class State:
     ext_pending: wp.array
     damp_pending: wp.array
     wall_force: wp.array
+    # analytic walls: displacement [mm] and velocity [mm/ms] (moving walls), per-block force sums,
+    # work of the nodes on the wall, its pending half and kinetic energy [J]
+    wall_disp: wp.array
+    wall_vel: wp.array
+    wall_partial: wp.array
+    wall_work: wp.array
+    wall_pending: wp.array
+    wall_ke: wp.array
     stress: wp.array
     eps_p: wp.array
     hg_stress: wp.array

@@ -4,6 +4,7 @@ read, so it can be captured in a CUDA graph:
     forces   : clear f; hex_internal_forces; discrete_forces     (f^n, element dt)
     time step: dt_partial_min -> dt_finalize                     (dt^{n+1/2}, t^{n+1})
     nodes    : node_update                                       (a^n, v^{n+1/2}, x^{n+1})
+    walls    : wall_force_partial -> moving_wall_update          (moving rigid walls only)
 """
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from .kernels.contact import contact_nodes_to_segments, segment_centroids
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import shell_bt_forces
 from .kernels.nodes import node_update
+from .kernels.rigid_wall import moving_wall_update, wall_force_partial
 from .kernels.solid_hex import hex_internal_forces
 from .kernels.time_step import dt_finalize, dt_partial_min
 from .model import Model, State
@@ -35,6 +37,7 @@ class ExplicitSolver:
                 continue
             self.dt_levels.append(wp.zeros(width, dtype=float, device=model.device))
         self._graphs: dict[tuple[int, int], wp.Graph] = {}
+        self._moving_walls = bool(len(model.wall_ids)) and bool((model.wall_mass.numpy() > 0.0).any())
         self._grids = []
         self._centroids = []
         for c in model.contacts:
@@ -112,7 +115,9 @@ class ExplicitSolver:
         for k, (c, grid) in enumerate(zip(m.contacts, self._grids)):
             wp.launch(contact_nodes_to_segments, c.slave_nodes.shape[0],
                       inputs=[grid.id, wp.vec3d(*c.origin), float(c.radius), c.slave_nodes, c.slave_half_thick, c.seg_nodes,
-                              c.seg_half_thick, c.seg_two_sided, c.seg_elem, s.failed, s.sh_failed, m.mass, m.bc_mask, s.x, s.v, s.dt, float(c.sofscl), float(c.friction)],
+                              c.seg_half_thick, c.seg_two_sided, c.seg_elem, self._centroids[k], c.seg_k, c.slave_k,
+                              s.failed, s.sh_failed, m.mass, m.bc_mask, s.x, s.v, s.dt,
+                              int(c.soft), float(c.sofscl), float(c.friction), float(c.fd), float(c.dc), float(c.vdc)],
                       outputs=[s.f, s.fc, s.contact_force[k]], device=m.device)
 
     def time_step(self, s: State) -> None:
@@ -133,12 +138,16 @@ class ExplicitSolver:
             node_update,
             m.node_count,
             inputs=[m.mass, m.bc_mask, m.pm_index, m.pm_curve, m.pm_scale, wp.vec3(*m.gravity), int(m.gravity_curve),
-                    float(m.controls.mass_damping), m.wall_mask, m.wall_point, m.wall_normal, m.wall_mu,
+                    float(m.controls.mass_damping), m.wall_mask, m.walls, s.wall_disp, s.wall_vel,
                     m.load_index, m.load_curve, m.load_scale, m.inertia,
                     m.curves, s.dt, s.time, s.f, s.moment],
             outputs=[s.x, s.v, s.a, s.omega, s.alpha, s.fc, s.contact_work, s.contact_pending, s.ext_work, s.ext_pending, s.damp_work, s.damp_pending, s.wall_force, s.status],
             device=m.device,
         )
+        if self._moving_walls:
+            wp.launch(wall_force_partial, s.wall_partial.shape, inputs=[s.wall_force], outputs=[s.wall_partial], device=m.device)
+            wp.launch(moving_wall_update, len(m.wall_ids), inputs=[m.walls, s.wall_partial, s.dt],
+                      outputs=[s.wall_disp, s.wall_vel, s.wall_work, s.wall_pending, s.wall_ke], device=m.device)
 
     def step(self, s: State) -> None:
         """One cycle, in place: forces at t, dt, a = F/m, v at t+dt/2, x at t+dt."""

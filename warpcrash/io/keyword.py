@@ -96,6 +96,7 @@ class DeckReader:
         self.titles: list[str] = []
         self._hg_default = None
         self.control_shell: dict = {}
+        self.control_contact: dict = {}
         self.wall_count = 0
         self._gravity = {}
 
@@ -849,24 +850,88 @@ def _load_node(c: Ctx) -> None:
 
 
 def _rigidwall_planar(c: Ctx) -> None:
+    """*RIGIDWALL_PLANAR[_MOVING][_FORCES]: card 1 NSID, card 2 tail, head, FRIC; _MOVING: MASS, V0
+    (along the normal); _FORCES' card is read past (wall forces are always written to rwforc)."""
     k0 = 1 if c.option == "ID" else 0
     c.need(k0 + 2)
     wid = c.ints(0, ["id"])[0] if c.option == "ID" else None
-    nsid = c.ints(k0, ["nsid"])[0]
+    nsid, nsidex, boxid = c.ints(k0, ["nsid", "nsidex", "boxid"])
+    if nsidex or boxid:
+        raise InputError(f"{c.where(c.cards[k0])}: NSIDEX / BOXID are not supported yet")
     xt, yt, zt, xh, yh, zh, fric = c.floats(k0 + 1, ["xt", "yt", "zt", "xh", "yh", "zh", "fric"])
-    if len(c.cards) > k0 + 2 and c.cards[k0 + 2].text.strip():
-        raise InputError(f"{c.where(c.cards[k0 + 2])}: finite or moving walls are not supported yet")
+    if "FINITE" in c.name:
+        raise InputError(f"{c.where(c.cards[k0 + 1])}: *RIGIDWALL_PLANAR_FINITE is not supported yet")
+    mass = v0 = 0.0
+    if "MOVING" in c.name:
+        c.need(k0 + 3)
+        mass, v0 = c.floats(k0 + 2, ["mass", "v0"])
+        if mass <= 0.0:
+            raise InputError(f"{c.where(c.cards[k0 + 2])}: field 'mass' must be > 0 for a moving wall")
     tail = c.tr.point(np.array([xt, yt, zt]))
     normal = c.tr.vector(np.array([xh - xt, yh - yt, zh - zt]))
-    if wid is None:  # numbered in deck order
-        c.r.wall_count += 1
-        wid = c.r.wall_count
+    wid = _wall_id(c, wid)
     ref = "all" if nsid == 0 else {"set": nsid + c.tr.off("set")}
 
     def apply():
-        _guard(c, c.cards[k0], c.r.b.add_rigid_wall, wid, tail, normal, nodes=ref, friction=fric)
+        _guard(c, c.cards[k0], c.r.b.add_rigid_wall, wid, tail, normal, nodes=ref, friction=fric, mass=mass, velocity=v0)
 
     c.r._deferred.append(apply)
+
+
+def _wall_id(c: Ctx, wid):
+    if wid is None:  # numbered in deck order
+        c.r.wall_count += 1
+        wid = c.r.wall_count
+    return wid
+
+
+def _rigidwall_geometric(c: Ctx) -> None:
+    """*RIGIDWALL_GEOMETRIC_CYLINDER (card 3: RADCYL, LENCYL; 0 = long) and _PRISM (card 3: XHEV..ZHEV
+    edge vector l, LENL, LENM, LENP: base face at the tail spanned by l and m = n x l, depth LENP
+    against the normal n = head - tail)."""
+    k0 = 1 if c.option == "ID" else 0
+    c.need(k0 + 3)
+    if "MOTION" in c.name:
+        raise InputError(f"{c.where(c.cards[0])}: moving geometric walls (_MOTION) are not supported yet")
+    wid = c.ints(0, ["id"])[0] if c.option == "ID" else None
+    nsid, nsidex, boxid = c.ints(k0, ["nsid", "nsidex", "boxid"])
+    if nsidex or boxid:
+        raise InputError(f"{c.where(c.cards[k0])}: NSIDEX / BOXID are not supported yet")
+    xt, yt, zt, xh, yh, zh, fric = c.floats(k0 + 1, ["xt", "yt", "zt", "xh", "yh", "zh", "fric"])
+    tail = c.tr.point(np.array([xt, yt, zt]))
+    n = c.tr.vector(np.array([xh - xt, yh - yt, zh - zt]))
+    wid = _wall_id(c, wid)
+    ref = "all" if nsid == 0 else {"set": nsid + c.tr.off("set")}
+    b = c.r.b
+    if c.name.endswith("CYLINDER"):
+        radius, length = c.floats(k0 + 2, ["radcyl", "lencyl"])
+        length = length if length > 0.0 else 1.0e9
+
+        def apply():
+            _guard(c, c.cards[k0 + 2], b.add_rigid_wall_cylinder, wid, tail, n, radius, length, nodes=ref, friction=fric)
+    else:
+        xe, ye, ze, lenl, lenm, lenp = c.floats(k0 + 2, ["xhev", "yhev", "zhev", "lenl", "lenm", "lenp"])
+        ledge = c.tr.vector(np.array([xe, ye, ze]))
+        nn = np.linalg.norm(n)
+        if nn == 0.0 or np.linalg.norm(ledge) == 0.0 or min(lenl, lenm, lenp) <= 0.0:
+            raise InputError(f"{c.where(c.cards[k0 + 2])}: PRISM needs a normal, an edge vector and LENL, LENM, LENP > 0")
+        nu = n / nn
+        lu = ledge - np.dot(ledge, nu) * nu
+        mu_ = np.cross(nu, lu / np.linalg.norm(lu))
+        profile = [(0.0, -lenp), (lenm, -lenp), (lenm, 0.0), (0.0, 0.0)]  # (along m, along n)
+
+        def apply():
+            _guard(c, c.cards[k0 + 2], b.add_rigid_wall_prism, wid, tail, lu, mu_, profile, lenl, nodes=ref,
+                   friction=fric)
+    c.r._deferred.append(apply)
+
+
+def _control_contact(c: Ctx) -> None:
+    """*CONTROL_CONTACT card 1 SLSFAC: the SOFT = 0 penalty scale of every contact (default 0.1)."""
+    if c.cards:
+        slsfac = c.floats(0, ["slsfac"])[0]
+        if slsfac:
+            c.r.control_contact["slsfac"] = slsfac
 
 
 def _control_shell(c: Ctx) -> None:
@@ -879,16 +944,26 @@ def _control_shell(c: Ctx) -> None:
 
 
 def _contact(c: Ctx) -> None:
-    """*CONTACT_AUTOMATIC_SINGLE_SURFACE / _NODES_TO_SURFACE (penalty, SOFT = 1)."""
+    """*CONTACT_AUTOMATIC_SINGLE_SURFACE / _NODES_TO_SURFACE: card 1 SSID MSID SSTYP MSTYP, card 2 FS
+    FD DC VC VDC, card 3 SFS SFM, optional card A SOFT SOFSCL (LS-DYNA's default SOFT is 0)."""
     k0 = 1 if c.option == "ID" else 0
     c.need(k0 + 2)
     cid = c.ints(0, ["cid"])[0] if c.option == "ID" else len(c.r.b.contacts) + 1
     ssid, msid, sstyp, mstyp = c.ints(k0, ["ssid", "msid", "sstyp", "mstyp"])
-    fs = c.floats(k0 + 1, ["fs", "fd", "dc", "vc", "vdc"])[0]
-    sofscl = 0.1
+    fs, fd, dc, vc, vdc = c.floats(k0 + 1, ["fs", "fd", "dc", "vc", "vdc"])
+    if vc:
+        raise InputError(f"{c.where(c.cards[k0 + 1])}: field 'vc' (viscous friction limit) is not supported yet")
+    sfs, sfm = 1.0, 1.0
+    if len(c.cards) > k0 + 2 and c.cards[k0 + 2].text.strip():
+        sfs, sfm = c.floats(k0 + 2, ["sfs", "sfm"], [1.0, 1.0])
+        sfs, sfm = sfs or 1.0, sfm or 1.0
+    soft, sofscl = 0, 0.1
     if len(c.cards) > k0 + 3 and c.cards[k0 + 3].text.strip():
-        soft, sofscl_in = c.floats(k0 + 3, ["soft", "sofscl"], [1, 0.1])
-        sofscl = sofscl_in or 0.1
+        soft_in, sofscl_in = c.floats(k0 + 3, ["soft", "sofscl"], [0, 0.1])
+        soft, sofscl = int(soft_in), sofscl_in or 0.1
+    if soft == 2:
+        raise InputError(f"{c.where(c.cards[k0 + 3])}: SOFT = 2 (segment based) is not supported yet (0 or 1)")
+    opts = dict(friction=fs, fd=fd, dc=dc, vdc=vdc, soft=soft, sofscl=sofscl, sfs=sfs, sfm=sfm)
     tr, b = c.tr, c.r.b
     card = c.cards[k0]
 
@@ -905,17 +980,18 @@ def _contact(c: Ctx) -> None:
         raise InputError(f"{c.where(card)}: {what} type {styp} is not supported yet (2 part set, 3 part)")
 
     def apply():
+        opts["slsfac"] = c.r.control_contact.get("slsfac", 0.1)  # *CONTROL_CONTACT may come later
         if c.name.endswith("SINGLE_SURFACE"):
             parts = list(b.parts) if ssid == 0 else parts_of(ssid, sstyp if sstyp else 2, "SSID")
             if not parts:
                 raise InputError(f"{c.where(card)}: SSID 0 (all parts) but the deck defines no parts")
-            _guard(c, card, b.add_contact, cid, "single_surface", parts=parts, friction=fs, sofscl=sofscl)
+            _guard(c, card, b.add_contact, cid, "single_surface", parts=parts, **opts)
         else:
             if sstyp != 4:
                 raise InputError(f"{c.where(card)}: SSTYP {sstyp} is not supported yet (4: node set)")
             master = parts_of(msid, mstyp, "MSID") or list(b.parts)
             _guard(c, card, b.add_contact, cid, "nodes_to_surface", slave_nodes={"set": ssid + tr.off("set")},
-                   master_parts=master, friction=fs, sofscl=sofscl)
+                   master_parts=master, **opts)
 
     c.r._deferred.append(apply)
 
@@ -1070,10 +1146,19 @@ HANDLERS = {
     "LOAD_NODE_POINT": _load_node,
     "LOAD_NODE_SET": _load_node,
     "RIGIDWALL_PLANAR": _rigidwall_planar,
+    "RIGIDWALL_PLANAR_FORCES": _rigidwall_planar,
+    "RIGIDWALL_PLANAR_MOVING": _rigidwall_planar,
+    "RIGIDWALL_PLANAR_MOVING_FORCES": _rigidwall_planar,
+    "RIGIDWALL_PLANAR_FINITE": _rigidwall_planar,
+    "RIGIDWALL_GEOMETRIC_CYLINDER": _rigidwall_geometric,
+    "RIGIDWALL_GEOMETRIC_PRISM": _rigidwall_geometric,
+    "RIGIDWALL_GEOMETRIC_CYLINDER_MOTION": _rigidwall_geometric,
+    "RIGIDWALL_GEOMETRIC_PRISM_MOTION": _rigidwall_geometric,
     "CONTROL_TERMINATION": _control_termination,
     "CONTACT_AUTOMATIC_SINGLE_SURFACE": _contact,
     "CONTACT_AUTOMATIC_NODES_TO_SURFACE": _contact,
     "CONTROL_SHELL": _control_shell,
+    "CONTROL_CONTACT": _control_contact,
     "CONTROL_TIMESTEP": _control_timestep,
     "CONTROL_HOURGLASS": _control_hourglass,
     "CONTROL_BULK_VISCOSITY": _control_bulk_viscosity,

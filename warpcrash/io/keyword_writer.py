@@ -178,25 +178,63 @@ def write(model, path: str) -> None:
         out += ["*LOAD_NODE_SET\n", _row(sid, dof, lcid, scale)]
     for w in b.walls:
         sid = 0 if w.nodes is None else node_set(w.nodes)
-        head = np.asarray(w.point) + np.asarray(w.normal)
-        out += ["*RIGIDWALL_PLANAR_ID\n", _row(w.wid), _row(sid), _row(*w.point, *head, w.friction)]
+        out += _wall_cards(w, sid)
+    slsfac = {con["slsfac"] for con in b.contacts}
+    if len(slsfac) > 1:
+        raise InputError("*CONTROL_CONTACT: contacts with different SLSFAC cannot share one deck")
+    if slsfac and slsfac != {0.1}:
+        out += ["*CONTROL_CONTACT\n", _row(slsfac.pop())]
     for con in b.contacts:
         if con["kind"] == "single_surface":
             sid = set_id[0]
             set_id[0] += 1
             out += ["*SET_PART_LIST\n", _row(sid)] + _id_rows(con["parts"])
-            out += ["*CONTACT_AUTOMATIC_SINGLE_SURFACE_ID\n", _row(con["cid"]), _row(sid, 0, 2, 0),
-                    _row(con["friction"], con["friction"]), _row(1.0, 1.0), _row(1, con["sofscl"])]
+            out += ["*CONTACT_AUTOMATIC_SINGLE_SURFACE_ID\n", _row(con["cid"]), _row(sid, 0, 2, 0)] + _contact_cards(con)
         else:
             nsid = node_set(all_nodes if con["slave"] is None else con["slave"])
             psid = set_id[0]
             set_id[0] += 1
             out += ["*SET_PART_LIST\n", _row(psid)] + _id_rows(con["master"])
-            out += ["*CONTACT_AUTOMATIC_NODES_TO_SURFACE_ID\n", _row(con["cid"]), _row(nsid, psid, 4, 2),
-                    _row(con["friction"], con["friction"]), _row(1.0, 1.0), _row(1, con["sofscl"])]
+            out += ["*CONTACT_AUTOMATIC_NODES_TO_SURFACE_ID\n", _row(con["cid"]), _row(nsid, psid, 4, 2)] + _contact_cards(con)
     if b.history_nodes:
         out.append("*DATABASE_HISTORY_NODE\n")
         out += _id_rows(b.history_nodes)
     out.append("*END\n")
     with open(path, "w") as fh:
         fh.writelines(out)
+
+
+def _wall_cards(w, sid: int) -> list:
+    """Keyword cards of one analytic rigid wall (planar, moving planar, cylinder, box prism)."""
+    p, n = np.asarray(w.point, float), np.asarray(w.normal, float)
+    if w.kind == "planar":
+        if w.mass > 0.0:
+            v0 = float(np.dot(w.velocity, n))
+            return ["*RIGIDWALL_PLANAR_MOVING_ID\n", _row(w.wid), _row(sid), _row(*p, *(p + n), w.friction), _row(w.mass, v0)]
+        return ["*RIGIDWALL_PLANAR_ID\n", _row(w.wid), _row(sid), _row(*p, *(p + n), w.friction)]
+    if w.kind == "cylinder":
+        return ["*RIGIDWALL_GEOMETRIC_CYLINDER_ID\n", _row(w.wid), _row(sid), _row(*p, *(p + n), w.friction),
+                _row(w.radius, w.length)]
+    # prism: LS-DYNA's box only (tail at a corner of the base face, normal n, edge l = axis, m = n x l)
+    P = np.asarray(w.outline, float)
+    rect = len(P) == 4
+    if rect:
+        ea, eb = P[1] - P[0], P[3] - P[0]
+        rect = abs(np.dot(ea, eb)) <= 1e-9 * np.dot(ea, ea) and np.allclose(P[2], P[1] + eb)
+    if not rect:
+        raise InputError(f"*RIGIDWALL {w.wid}: a non-rectangular prism profile has no LS-DYNA keyword "
+                         "(model it as a rigid shell part, warpcrash.barriers)")
+    e1 = np.asarray(w.e1, float)
+    e2 = np.cross(n, e1)
+    to3 = lambda q: q[0] * e1 + q[1] * e2  # noqa: E731
+    D2 = to3(eb) / np.linalg.norm(eb)
+    tail = p + to3(P[1])
+    nrm = -D2
+    return ["*RIGIDWALL_GEOMETRIC_PRISM_ID\n", _row(w.wid), _row(sid), _row(*tail, *(tail + nrm), w.friction),
+            _row(*n, w.length, np.linalg.norm(ea), np.linalg.norm(eb))]
+
+
+def _contact_cards(con: dict) -> list:
+    """Cards 2, 3 and A of an automatic contact: FS FD DC VC VDC, SFS SFM, SOFT SOFSCL."""
+    return [_row(con["friction"], con["fd"], con["dc"], 0.0, con["vdc"]), _row(con["sfs"], con["sfm"]),
+            _row(con["soft"], con["sofscl"])]

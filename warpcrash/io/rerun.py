@@ -20,7 +20,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 from .sinks import FrameSink
-from .surface import alive_triangles, part_surfaces, strain_colors
+from .surface import alive_triangles, part_surfaces, strain_colors, wall_surface
 
 GLSTAT_SERIES = ("kinetic", "internal", "hourglass", "damping", "sliding", "external_work", "eroded_internal", "total")
 
@@ -52,16 +52,10 @@ class RerunSink(FrameSink):
             ),
             collapse_panels=True,
         ))
-        pts = model.wall_point.numpy()
-        nrm = model.wall_normal.numpy()
+        size = float(np.ptp(model.x0.numpy(), axis=0).max() or 1.0)
         for w, wid in enumerate(model.wall_ids):
-            n = nrm[w] / np.linalg.norm(nrm[w])
-            a = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
-            a /= np.linalg.norm(a)
-            bb = np.cross(n, a)
-            size = float(np.ptp(model.x0.numpy(), axis=0).max() or 1.0)
-            quad = np.array([pts[w] + size * (sa * a + sb * bb) for sa, sb in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
-            self.rec.log(f"model/walls/wall_{int(wid)}", rr.Mesh3D(vertex_positions=quad, triangle_indices=[[0, 1, 2], [0, 2, 3]],
+            verts, tri = wall_surface(model, w, size)
+            self.rec.log(f"model/walls/wall_{int(wid)}", rr.Mesh3D(vertex_positions=verts, triangle_indices=tri,
                                                                   albedo_factor=[0.6, 0.6, 0.6, 0.4]), static=True)
 
     def log_frame(self, model, state, snap, ratio, wall_forces, ff) -> None:
@@ -94,6 +88,10 @@ class RerunSink(FrameSink):
         rec.log("energy/energy_ratio", rr.Scalars(float(ratio)))
         for p, pid in enumerate(model.part_ids):
             rec.log(f"matsum/part_{int(pid)}/internal", rr.Scalars(float(snap.part_internal[p])))
+        if len(model.wall_ids) and (model.wall_mass.numpy() > 0.0).any():
+            disp = state.wall_disp.numpy()
+            for w, wid in enumerate(model.wall_ids):
+                rec.log(f"model/walls/wall_{int(wid)}", rr.Transform3D(translation=disp[w]))
         for wid, F, normal in wall_forces:
             rec.log(f"forces/wall_{int(wid)}/normal", rr.Scalars(float(normal)))
         nfail = int(ff.hex_failed.sum() + ff.shell_failed.sum() + ff.beam_failed.sum())

@@ -85,15 +85,20 @@ def energy_snapshot(model: Model, s: State) -> EnergySnapshot:
         eroded += float(ie[failed].sum())
     sn, sp, frac = model.node_part_share
     part_ke = np.bincount(sp, weights=ke_node[sn] * frac, minlength=npart) if len(sn) else np.zeros(npart)
+    # moving rigid walls: their kinetic energy and the work the nodes did on them
+    wall_ke = wall_work = 0.0
+    if len(model.wall_ids):
+        wall_ke = float(s.wall_ke.numpy().sum())
+        wall_work = float(s.wall_work.numpy().sum())
     return EnergySnapshot(
         time=t_new - dt[1],
         dt=float(dt[1]),
-        kinetic=float(ke_node.sum()),
+        kinetic=float(ke_node.sum()) + wall_ke,
         internal=float(part_ie.sum()),
         hourglass=float(part_hg.sum()),
         damping=float(s.damp_work.numpy().sum()),
         sliding=-float(s.contact_work.numpy().sum()) if model.contacts else 0.0,
-        external_work=float(s.ext_work.numpy().sum()),
+        external_work=float(s.ext_work.numpy().sum()) + wall_work,
         eroded_internal=eroded,
         added_mass=float(model.added_mass_per_part.sum()),
         cycle=int(s.cycle.numpy()[0]),
@@ -198,15 +203,18 @@ class ResultWriter:
 
 
 def wall_force_totals(model: Model, s: State) -> list:
-    """[(wall id, force on the wall (3,), normal force (compression positive))] [kN]."""
+    """[(wall id, force on the wall (3,), normal force)] [kN]: planar walls the compression along
+    the normal, solid walls (cylinder, prism) the magnitude of the force."""
     if not len(model.wall_ids):
         return []
     wf = s.wall_force.numpy().astype(np.float64)
     normals = model.wall_normal.numpy()
+    kinds = model.wall_kind.numpy()
     out = []
     for w, wid in enumerate(model.wall_ids):
         F = wf[w].sum(axis=0)
-        out.append((int(wid), F, float(-np.dot(F, normals[w]))))
+        fn = -np.dot(F, normals[w]) if kinds[w] == 0 else np.linalg.norm(F)
+        out.append((int(wid), F, float(fn)))
     return out
 
 

@@ -128,3 +128,41 @@ def alive_triangles(surf: PartSurface, ff: FrameFields) -> np.ndarray:
     if sh.any():
         alive[sh] = ~ff.shell_failed[surf.tri_element[sh]]
     return alive
+
+
+def wall_surface(model, w: int, size: float, segments: int = 24) -> tuple[np.ndarray, np.ndarray]:
+    """Triangulated surface of analytic wall ``w`` for display: a square of half-width ``size``
+    (planes), the mantle and caps of a cylinder, or the faces of an extruded prism."""
+    p = model.wall_point.numpy()[w]
+    ax = model.wall_normal.numpy()[w]
+    kind = int(model.wall_kind.numpy()[w])
+    e1 = model.wall_e1.numpy()[w]
+    if kind != 2:
+        e1 = np.cross(ax, [1.0, 0.0, 0.0] if abs(ax[0]) < 0.9 else [0.0, 1.0, 0.0])
+        e1 /= np.linalg.norm(e1)
+    e2 = np.cross(ax, e1)
+    if kind == 0:
+        quad = np.array([p + size * (sa * e1 + sb * e2) for sa, sb in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
+        return quad, np.array([[0, 1, 2], [0, 2, 3]])
+    L = min(float(model.wall_length.numpy()[w]), 2.0 * size)
+    if kind == 1:
+        r = float(model.wall_radius.numpy()[w])
+        ang = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
+        ring = np.stack([np.cos(ang), np.sin(ang)], 1) * r
+    else:
+        s, c = int(model.wall_hp_start.numpy()[w]), int(model.wall_hp_count.numpy()[w])
+        hp = model.wall_hp.numpy()[s:s + c].astype(np.float64)
+        ring = []
+        for k in range(c):  # vertex k: intersection of half-plane lines k-1 and k
+            A = np.array([hp[k - 1, :2], hp[k, :2]])
+            ring.append(np.linalg.solve(A, [hp[k - 1, 2], hp[k, 2]]))
+        ring = np.array(ring)
+    m = len(ring)
+    base = np.array([p + q[0] * e1 + q[1] * e2 for q in ring])
+    verts = np.concatenate([base, base + L * ax, [p + ring.mean(0)[0] * e1 + ring.mean(0)[1] * e2],
+                            [p + ring.mean(0)[0] * e1 + ring.mean(0)[1] * e2 + L * ax]])
+    tri = []
+    for k in range(m):
+        k2 = (k + 1) % m
+        tri += [[k, k2, m + k2], [k, m + k2, m + k], [2 * m, k2, k], [2 * m + 1, m + k, m + k2]]
+    return verts, np.array(tri)

@@ -1,5 +1,6 @@
 """Penalty contact, nodes against segments (LS-DYNA *CONTACT_AUTOMATIC_NODES_TO_SURFACE and
-*CONTACT_AUTOMATIC_SINGLE_SURFACE, SOFT = 1 stiffness), with Coulomb friction.
+*CONTACT_AUTOMATIC_SINGLE_SURFACE), SOFT = 0 or 1 stiffness, Coulomb friction with exponential
+decay from static to dynamic, viscous normal damping (VDC).
 
 Broad phase: a hash grid over segment centroids, rebuilt by the host between blocks of cycles;
 each query reaches (segment size / 2 + contact thickness + margin). Narrow phase per slave node:
@@ -75,6 +76,9 @@ def contact_nodes_to_segments(
     seg_half_thick: wp.array(dtype=float),
     seg_two_sided: wp.array(dtype=int),
     seg_elem: wp.array(dtype=int),
+    centroid: wp.array(dtype=wp.vec3),
+    seg_k: wp.array(dtype=float),
+    slave_k: wp.array(dtype=float),
     hex_failed: wp.array(dtype=int),
     sh_failed: wp.array(dtype=int),
     mass: wp.array(dtype=float),
@@ -82,8 +86,12 @@ def contact_nodes_to_segments(
     x: wp.array(dtype=wp.vec3d),
     v: wp.array(dtype=wp.vec3d),
     dt: wp.array(dtype=float),
+    soft: int,
     sofscl: float,
-    mu: float,
+    fs: float,
+    fd: float,
+    dc: float,
+    vdc: float,
     f: wp.array(dtype=wp.vec3),
     fc: wp.array(dtype=wp.vec3),
     slave_force: wp.array(dtype=wp.vec3),
@@ -110,6 +118,9 @@ def contact_nodes_to_segments(
         a2 = seg_nodes[s, 2]
         a3 = seg_nodes[s, 3]
         if n == a0 or n == a1 or n == a2 or n == a3:
+            continue
+        # the grid's cells are cubes of the reach: keep only centroids within it
+        if wp.length_sq(centroid[s] - p) > radius * radius:
             continue
         # eroded elements leave the surface (seg_elem: shell index, or -1 - hex index)
         el = seg_elem[s]
@@ -161,7 +172,7 @@ def contact_nodes_to_segments(
             best_w = wv
     if best < 0:
         return
-    # SOFT = 1 penalty stiffness from the masses and the time step
+    # penalty stiffness: SOFT = 1 from the masses and the time step, SOFT = 0 from the bulk modulus
     mm = float(0.0)
     fixed = int(0)
     vm = wp.vec3d()
@@ -175,12 +186,19 @@ def contact_nodes_to_segments(
     if mm > 0.0 and fixed == 0:  # a fixed segment acts as infinitely heavy
         meff = ms * mm / (ms + mm)
     kpen = sofscl * meff / (h * h)
-    fn = kpen * best_pen
-    F = fn * best_nrm
+    if soft == 0:
+        kpen = seg_k[best]
+        if slave_k[i] > 0.0:
+            kpen = wp.min(kpen, slave_k[i])
     vrel = wp.vec3(v[n] - vm)
-    vt = vrel - wp.dot(vrel, best_nrm) * best_nrm
+    vn_rel = wp.dot(vrel, best_nrm)
+    # viscous damping of the normal relative velocity, VDC percent of critical 2 sqrt(k m*)
+    fn = kpen * best_pen - 0.02 * vdc * wp.sqrt(kpen * meff) * vn_rel
+    F = fn * best_nrm
+    vt = vrel - vn_rel * best_nrm
     lt = wp.length(vt)
-    if mu > 0.0 and lt > 0.0:
+    mu = fd + (fs - fd) * wp.exp(-dc * lt)
+    if mu > 0.0 and lt > 0.0 and fn > 0.0:
         ft = wp.min(mu * fn, meff * lt / h)
         F = F - ft * vt / lt
     wp.atomic_add(f, n, F)

@@ -1,34 +1,14 @@
 """Central-difference update of the nodes (LS-DYNA order): a^n = F^n / M, v^{n+1/2}, x^{n+1}.
 
-Boundary conditions (SPC, prescribed velocity), gravity, global mass damping and planar rigid
-walls (stonewalls) act here, each as a force so that its work enters the energy balance.
+Boundary conditions (SPC, prescribed velocity), gravity, global mass damping and analytic rigid
+walls (kernels.rigid_wall) act here, each as a force so that its work enters the energy balance.
 """
 import warp as wp
 
 from .common import CurveTable, curve_value
+from .rigid_wall import WallTable, wall_constrained_velocity
 
 wp.set_module_options({"enable_backward": False})
-
-
-@wp.func
-def stonewall_velocity(
-    xn: wp.vec3d, vn: wp.vec3d, h1: float, p0: wp.vec3d, nrm: wp.vec3d, mu: float
-):
-    # velocity that keeps x^{n+1} = x^n + h v on the allowed side of the plane, Coulomb friction
-    # limiting the tangential change to mu * (normal change)
-    gap = wp.dot(xn + vn * wp.float64(h1) - p0, nrm)
-    if gap >= wp.float64(0.0) or h1 <= 0.0:
-        return vn
-    dvn = -gap / wp.float64(h1)
-    v1 = vn + nrm * dvn
-    vt = v1 - nrm * wp.dot(v1, nrm)
-    vt_len = wp.length(vt)
-    slip = wp.float64(mu) * dvn
-    if vt_len <= slip:
-        v1 = v1 - vt
-    elif vt_len > wp.float64(0.0):
-        v1 = v1 - vt * (slip / vt_len)
-    return v1
 
 
 @wp.kernel
@@ -42,9 +22,9 @@ def node_update(
     gravity_curve: int,
     mass_damping: float,
     wall_mask: wp.array(dtype=int),
-    wall_point: wp.array(dtype=wp.vec3d),
-    wall_normal: wp.array(dtype=wp.vec3d),
-    wall_mu: wp.array(dtype=float),
+    walls: WallTable,
+    wall_disp: wp.array(dtype=wp.vec3d),
+    wall_vel: wp.array(dtype=wp.vec3d),
     load_index: wp.array(dtype=int),
     load_curve: wp.array2d(dtype=int),
     load_scale: wp.array2d(dtype=float),
@@ -72,7 +52,8 @@ def node_update(
     """v^{n+1/2} = v^{n-1/2} + (dt^{n-1/2} + dt^{n+1/2})/2 a^n, x^{n+1} = x^n + dt^{n+1/2} v^{n+1/2}."""
     i = wp.tid()
     m = mass[i]
-    for w in range(wall_point.shape[0]):
+    nw = wall_force.shape[0]
+    for w in range(nw):
         wall_force[w, i] = wp.vec3()
     if m <= 0.0:
         return
@@ -117,9 +98,12 @@ def node_update(
                 vn[k] = wp.float64(pm_scale[p, k] * curve_value(curves, cv, t_half))
     xn = x[i]
     wm = wall_mask[i]
-    for w in range(wall_point.shape[0]):
+    for w in range(nw):
         if (wm >> w) & 1 != 0:
-            vw = stonewall_velocity(xn, vn, h1, wall_point[w], wall_normal[w], wall_mu[w])
+            # the wall at t^{n+1} (moving walls: displacement u^n + dt v^{n-1/2})
+            vwall = wall_vel[w]
+            origin = walls.point[w] + wall_disp[w] + vwall * wp.float64(h1)
+            vw = wall_constrained_velocity(walls, w, origin, vwall, xn, vn, h1)
             if ha > 0.0:
                 wall_force[w, i] = -wp.vec3(vw - vn) * (m / ha)  # force on the wall
             vn = vw

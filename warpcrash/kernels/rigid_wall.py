@@ -1,0 +1,147 @@
+"""Analytic rigid walls (LS-DYNA *RIGIDWALL_PLANAR, _PLANAR_MOVING, *RIGIDWALL_GEOMETRIC_CYLINDER,
+_PRISM and an extruded convex profile): kinematic constraints applied in the node update.
+
+A slave node whose predicted position x^n + dt v^{n+1/2} lies inside the wall gets the velocity
+change that puts it on the wall surface at t^{n+1} (moving walls: where the wall is then), with
+Coulomb friction limiting the tangential change to mu times the normal change. The constraint
+force m dv / dt acts on the wall; a moving wall with mass integrates the sum of those forces.
+
+Wall kinds: 0 plane (point, normal towards the allowed side), 1 solid cylinder (base point,
+axis, radius, length), 2 solid prism: a convex profile (half-planes n_u u + n_v v <= c in the
+(e1, e2 = axis x e1) plane) extruded along the axis over [0, length].
+"""
+import warp as wp
+
+wp.set_module_options({"enable_backward": False})
+
+WALL_PLANE = 0
+WALL_CYLINDER = 1
+WALL_PRISM = 2
+
+
+@wp.struct
+class WallTable:
+    """Every analytic wall of a model; half-planes of prism w: hp[hp_start[w] : + hp_count[w]]."""
+
+    kind: wp.array(dtype=int)
+    point: wp.array(dtype=wp.vec3d)
+    axis: wp.array(dtype=wp.vec3d)
+    e1: wp.array(dtype=wp.vec3d)
+    radius: wp.array(dtype=float)
+    length: wp.array(dtype=float)
+    mu: wp.array(dtype=float)
+    mass: wp.array(dtype=float)  # 0: fixed; > 0: moving planar wall (*RIGIDWALL_PLANAR_MOVING)
+    hp: wp.array(dtype=wp.vec3)  # (n_u, n_v, c)
+    hp_start: wp.array(dtype=int)
+    hp_count: wp.array(dtype=int)
+
+
+@wp.func
+def wall_penetration(walls: WallTable, w: int, origin: wp.vec3d, xp: wp.vec3d):
+    # depth of xp inside wall w (<= 0 outside) and the outward surface normal of the nearest face
+    d = xp - origin
+    ax = walls.axis[w]
+    kind = walls.kind[w]
+    if kind == 0:
+        return -wp.dot(d, ax), ax
+    s = wp.dot(d, ax)
+    L = wp.float64(walls.length[w])
+    if s <= wp.float64(0.0) or s >= L:
+        return wp.float64(-1.0), ax
+    # end faces of the solid
+    pen = s
+    nrm = -ax
+    if L - s < pen:
+        pen = L - s
+        nrm = ax
+    if kind == 1:
+        r_vec = d - ax * s
+        r = wp.length(r_vec)
+        R = wp.float64(walls.radius[w])
+        if r >= R:
+            return wp.float64(-1.0), ax
+        if R - r < pen:
+            pen = R - r
+            nrm = ax  # on the axis itself any radial direction is as good
+            if r > wp.float64(0.0):
+                nrm = r_vec / r
+        return pen, nrm
+    e1 = walls.e1[w]
+    e2 = wp.cross(ax, e1)
+    u = wp.dot(d, e1)
+    v = wp.dot(d, e2)
+    for k in range(walls.hp_count[w]):
+        h = walls.hp[walls.hp_start[w] + k]
+        depth = wp.float64(h[2]) - (wp.float64(h[0]) * u + wp.float64(h[1]) * v)
+        if depth <= wp.float64(0.0):
+            return wp.float64(-1.0), ax
+        if depth < pen:
+            pen = depth
+            nrm = e1 * wp.float64(h[0]) + e2 * wp.float64(h[1])
+    return pen, nrm
+
+
+@wp.func
+def wall_constrained_velocity(walls: WallTable, w: int, origin: wp.vec3d, vwall: wp.vec3d,
+                              xn: wp.vec3d, vn: wp.vec3d, h1: float):
+    # velocity that puts x^{n+1} = x^n + h v on the surface of wall w (at its place at t^{n+1}),
+    # Coulomb friction limiting the tangential change (relative to the wall) to mu (normal change)
+    if h1 <= 0.0:
+        return vn
+    pen, nrm = wall_penetration(walls, w, origin, xn + vn * wp.float64(h1))
+    if pen <= wp.float64(0.0):
+        return vn
+    dvn = pen / wp.float64(h1)
+    v1 = vn + nrm * dvn
+    vr = v1 - vwall
+    vt = vr - nrm * wp.dot(vr, nrm)
+    vt_len = wp.length(vt)
+    slip = wp.float64(walls.mu[w]) * dvn
+    if vt_len <= slip:
+        v1 = v1 - vt
+    elif vt_len > wp.float64(0.0):
+        v1 = v1 - vt * (slip / vt_len)
+    return v1
+
+
+@wp.kernel
+def wall_force_partial(wall_force: wp.array2d(dtype=wp.vec3), partial: wp.array2d(dtype=wp.vec3)):
+    """Per-block sums of the nodal forces on each wall (first level of a fixed-order reduction)."""
+    w, j = wp.tid()
+    nb = partial.shape[1]
+    acc = wp.vec3()
+    i = j
+    while i < wall_force.shape[1]:
+        acc += wall_force[w, i]
+        i += nb
+    partial[w, j] = acc
+
+
+@wp.kernel
+def moving_wall_update(walls: WallTable, partial: wp.array2d(dtype=wp.vec3), dt: wp.array(dtype=float),
+                       disp: wp.array(dtype=wp.vec3d), vel: wp.array(dtype=wp.vec3d),
+                       work: wp.array(dtype=wp.float64), pending: wp.array(dtype=wp.float64),
+                       ke: wp.array(dtype=wp.float64)):
+    """Moving wall: v^{n+1/2} = v^{n-1/2} + dt_avg F^n / M, u^{n+1} = u^n + dt v^{n+1/2}; its force
+    work (trapezoidal) and KE^n = 1/2 M v^{n-1/2} . v^{n+1/2} enter the energy balance."""
+    w = wp.tid()
+    M = walls.mass[w]
+    if M <= 0.0:
+        return
+    F = wp.vec3()
+    for j in range(partial.shape[1]):
+        F += partial[w, j]
+    # only the normal motion is free (LS-DYNA: the wall moves along its normal)
+    ax = walls.axis[w]
+    Fn = wp.dot(wp.vec3d(F), ax)
+    h0 = dt[0]
+    h1 = dt[1]
+    ha = wp.float64(0.5 * (h0 + h1))
+    vo = vel[w]
+    vn = vo + ax * (Fn * ha / wp.float64(M))
+    Fd = ax * Fn
+    work[w] = work[w] + pending[w] + wp.dot(Fd, vo) * wp.float64(0.5 * h0)
+    pending[w] = wp.dot(Fd, vn) * wp.float64(0.5 * h1)
+    ke[w] = wp.float64(0.5) * wp.float64(M) * wp.dot(vo, vn)
+    vel[w] = vn
+    disp[w] = disp[w] + vn * wp.float64(h1)
