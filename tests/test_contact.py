@@ -151,3 +151,94 @@ def test_eroded_elements_leave_the_contact_surface(device):
     solver.advance(s, 400)
     assert np.abs(s.contact_force[0].numpy()).max() == 0.0
     assert s.x.numpy()[blk, 2].min() < 0.0  # passed the plate's plane
+
+
+def node_over_plate(soft=1, vdc=0.0, sofscl=0.1, sfm=1.0, v0=0.0, m=1.0, damping=0.0, gravity=False, z=1.5):
+    """One point mass (no element) at height z over the centre of a segment of a fixed 2 x 2 plate
+    of 10 mm shells (t = 1 mm: contact surface at z = 0.5)."""
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+    pids = plate(b, 2, 2, 20.0, 0.0, 1000, 5000)
+    b.add_spc(pids.ravel(), True, True, True, True, True, True)
+    b.add_node(1, 5.0, 5.0, z)
+    b.add_mass(1, 1, m)
+    b.set_initial_velocity([1], (0.0, 0.0, -v0))
+    b.add_contact(1, "nodes_to_surface", slave_nodes=[1], master_parts=[2], soft=soft, vdc=vdc, sofscl=sofscl, sfm=sfm)
+    if gravity:
+        b.set_gravity(0.0, 0.0, -G, lcid=b.add_curve(9, [0.0, 2.0, 1e6], [0.0, 1.0, 1.0]))
+    b.controls.mass_damping = damping
+    return b
+
+
+def test_soft0_penalty_stiffness_from_bulk_modulus(device):
+    """SOFT = 0: a resting 1 kg node sinks into a shell segment by m g / k with k = SLSFAC SFM K A /
+    max diagonal, K = E / (3 (1 - 2 nu)) (1%); gravity ramped in, mass damping settles it."""
+    b = node_over_plate(soft=0, sfm=0.01, damping=1.0, gravity=True, z=0.5)
+    model = b.finalize(device)
+    solver, s = run_sampled(model, 15.0, every=500)
+    K = 210.0 / (3.0 * (1.0 - 2.0 * 0.3))
+    k = 0.1 * 0.01 * K * 100.0 / np.sqrt(200.0)
+    pen = 0.5 - s.x.numpy()[0, 2]
+    assert abs(pen / (1.0 * G / k) - 1.0) < 0.01
+
+
+def test_soft0_solid_face_stiffness():
+    """SOFT = 0 on solid faces: k = SLSFAC K A^2 / V per exterior face (a 2 x 1 x 1 brick of unit
+    cubes: A = 1, V = 1), checked against the formula for every segment."""
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, 7.85e-6, 2.1, 0.25)
+    b.add_section_solid(1)
+    b.add_part(1, 1, 1)
+    add_hex_block(b, 1, 2, 1, 1, (2.0, 1.0, 1.0))
+    b.add_contact(1, "single_surface", parts=[1], soft=0, slsfac=0.2)
+    m = b.finalize("cpu")
+    c = m.contacts[0]
+    assert c.seg_nodes.shape[0] == 10  # the shared face is not a segment
+    assert np.allclose(c.seg_k.numpy(), 0.2 * 2.1 / (3.0 * 0.5), rtol=1e-6)
+
+
+def test_viscous_contact_damping_restitution(device):
+    """VDC = 20% of critical on a node bouncing off a fixed plate (a linear spring-dashpot contact):
+    restitution exp(-zeta pi / sqrt(1 - zeta^2)) = 0.527 (2%: about 31 steps per contact with
+    SOFSCL 0.01; without damping the same run gives 1 within 1%)."""
+    for vdc, e_exact in ((0.0, 1.0), (20.0, np.exp(-0.2 * np.pi / np.sqrt(1.0 - 0.04)))):
+        b = node_over_plate(vdc=vdc, sofscl=0.01, v0=1.0, m=0.01)
+        model = b.finalize(device)
+        solver, s = run_sampled(model, 2.5, every=50)
+        vz = s.v.numpy()[0, 2]
+        tol = 0.01 if vdc == 0.0 else 0.02
+        assert abs(vz / e_exact - 1.0) < tol, (vdc, vz, e_exact)
+
+
+def test_friction_decays_from_static_to_dynamic(device):
+    """FS 0.7, FD 0.3, DC 1 ms/mm on the 30 deg incline: a block at rest stays (mu = FS > tan 30),
+    the same block launched at 1 mm/ms slides with mu(v) = FD + (FS - FD) exp(-DC v): its travel
+    after 15 ms matches the integral of dv/dt = g (sin - mu(v) cos) (2%)."""
+    th = np.radians(30.0)
+    fs, fd, dc = 0.7, 0.3, 1.0
+    out = []
+    for v0 in (0.0, 1.0):
+        b, nids, grid = block_on_plate(mu=fs, v0=0.0, e=2.1, gravity=(G * np.sin(th), 0.0, -G * np.cos(th)),
+                                       gravity_ramp=5.0 if v0 == 0.0 else 0.0)
+        b.contacts[0].update(fd=fd, dc=dc)
+        b._node_xyz[0][:, 2] -= 0.5
+        if v0:
+            b.set_initial_velocity(list(nids), (v0, 0.0, 0.0))
+        model = b.finalize(device)
+        blk = np.nonzero(np.isin(model.node_ids, nids))[0]
+        solver, s = run_sampled(model, 15.0, every=100)
+        t = float(s.time.numpy()[0])
+        out.append(((s.x.numpy()[blk, 0] - model.x0.numpy()[blk, 0]).mean(), t))
+    (u_rest, t_rest), (u_slide, t) = out
+    assert abs(u_rest) < 1e-2 * 0.5 * G * np.sin(th) * t_rest**2
+    # reference: RK4 of the one-dimensional sliding law
+    x, v, h = 0.0, 1.0, 1e-3
+    acc = lambda v: G * (np.sin(th) - (fd + (fs - fd) * np.exp(-dc * v)) * np.cos(th))  # noqa: E731
+    for _ in range(int(round(t / h))):
+        k1v, k1x = acc(v), v
+        k2v, k2x = acc(v + 0.5 * h * k1v), v + 0.5 * h * k1v
+        k3v, k3x = acc(v + 0.5 * h * k2v), v + 0.5 * h * k2v
+        k4v, k4x = acc(v + h * k3v), v + h * k3v
+        x += h * (k1x + 2 * k2x + 2 * k3x + k4x) / 6
+        v += h * (k1v + 2 * k2v + 2 * k3v + k4v) / 6
+    assert abs(u_slide / x - 1.0) < 0.02

@@ -685,6 +685,7 @@ class ModelBuilder:
 
         history = node_index(self.history_nodes, "*DATABASE_HISTORY_NODE") if self.history_nodes else np.zeros(0, np.int64)
         gcurve = curve_idx(self.gravity_lcid, "*LOAD_BODY")
+        lctm = curve_idx(self.controls.dt_max_curve, "*CONTROL_TIMESTEP LCTM")
 
         # geometry checks, volumes and element time steps on the device (same functions as the cycle)
         d = device
@@ -905,7 +906,7 @@ class ModelBuilder:
                     where = f" (used by *ELEMENT_DISCRETE {int(discrete_ids[hit[0]])})"
             raise InputError(f"*NODE {nid}: zero mass on an unconstrained node{where}; add *ELEMENT_MASS or fix it")
 
-        if nh + nd + nsh + nbm == 0 and self.controls.dt_max <= 0.0:
+        if nh + nd + nsh + nbm == 0 and self.controls.dt_max <= 0.0 and self.controls.dt_max_curve is None:
             raise InputError("*CONTROL_TIMESTEP: a model without elements needs a maximum time step (dt_max)")
 
         arr = lambda a, dt: wp.array(a, dtype=dt, device=d)  # noqa: E731
@@ -950,6 +951,7 @@ class ModelBuilder:
             d_len0=arr(d_len0, float),
             gravity=self.gravity,
             gravity_curve=gcurve,
+            dt_max_curve=lctm,
             wall_ids=np.asarray([w.wid for w in self.walls], np.int64),
             wall_point=arr(wall_point, wp.vec3d),
             wall_normal=arr(wall_normal, wp.vec3d),

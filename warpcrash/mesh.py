@@ -37,3 +37,26 @@ def add_hex_block(builder, pid: int, nx: int, ny: int, nz: int, size, origin=(0.
     builder.add_nodes(nids, coords)
     builder.add_solids(np.arange(first_element, first_element + len(conn)), pid, nids[conn])
     return nids, coords, grid
+
+
+def hex_sphere(radius: float, n: int, center=(0.0, 0.0, 0.0)):
+    """Solid sphere of n^3 hexahedra: the cube [-1, 1]^3 mapped onto the ball (x' = x sqrt(1 -
+    y^2/2 - z^2/2 + y^2 z^2/3) and cyclic), so the cube's faces land on the sphere. Returns
+    (coords (m, 3), connectivity (n^3, 8), 0-based, LS-DYNA order)."""
+    coords, conn, _ = hex_block(n, n, n, (2.0, 2.0, 2.0), (-1.0, -1.0, -1.0))
+    x, y, z = coords.T
+    x2, y2, z2 = x * x, y * y, z * z
+    mapped = np.stack([x * np.sqrt(1 - y2 / 2 - z2 / 2 + y2 * z2 / 3),
+                       y * np.sqrt(1 - z2 / 2 - x2 / 2 + z2 * x2 / 3),
+                       z * np.sqrt(1 - x2 / 2 - y2 / 2 + x2 * y2 / 3)], axis=1)
+    return mapped * radius + np.asarray(center, np.float64), conn
+
+
+def quad_grid(p0, du, dv, nu: int, nv: int):
+    """Structured quad patch p0 + i/nu du + j/nv dv: (coords ((nu+1)(nv+1), 3), quads (nu nv, 4))."""
+    p0, du, dv = (np.asarray(a, np.float64) for a in (p0, du, dv))
+    i, j = np.meshgrid(np.arange(nu + 1), np.arange(nv + 1), indexing="ij")
+    coords = p0 + (i.reshape(-1, 1) / nu) * du + (j.reshape(-1, 1) / nv) * dv
+    ids = np.arange((nu + 1) * (nv + 1)).reshape(nu + 1, nv + 1)
+    quads = np.stack([ids[:-1, :-1].ravel(), ids[1:, :-1].ravel(), ids[1:, 1:].ravel(), ids[:-1, 1:].ravel()], 1)
+    return coords, quads

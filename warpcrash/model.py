@@ -48,6 +48,8 @@ class Controls:
     """Time step scale factor TSSFAC [-]."""
     dt_max: float = 0.0
     """Largest time step allowed [ms] (0: none)."""
+    dt_max_curve: int | None = None
+    """LCTM: curve id of the largest time step vs time [ms] (overrides dt_max)."""
     dt2ms: float = 0.0
     """Mass scaling target time step |DT2MS| [ms] (0: none); elements below it get added mass."""
     bulk_q1: float = 1.5
@@ -139,6 +141,7 @@ class Model:
     # loads
     gravity: tuple
     gravity_curve: int
+    dt_max_curve: int  # curve index of the dt cap (LCTM) or -1
     # analytic rigid walls (kernels.rigid_wall): plane, cylinder, prism; planar walls may move
     wall_ids: np.ndarray
     wall_point: wp.array  # vec3d: point of the plane / base point of the solid
@@ -294,7 +297,7 @@ class Model:
             wall_partial=wp.zeros((max(len(self.wall_ids), 1), WALL_REDUCE_WIDTH), dtype=wp.vec3, device=d),
             wall_work=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.float64, device=d),
             wall_pending=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.float64, device=d),
-            wall_ke=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.float64, device=d),
+            wall_ke=wp.array(0.5 * self.wall_mass.numpy().astype(np.float64) * (self.wall_v0 ** 2).sum(axis=1), dtype=wp.float64, device=d),
             stress=wp.zeros(nh, dtype=vec6, device=d),
             eps_p=wp.zeros(nh, dtype=float, device=d),
             hg_stress=wp.zeros(nh, dtype=mat34, device=d),

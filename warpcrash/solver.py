@@ -128,7 +128,7 @@ class ExplicitSolver:
         for level in self.dt_levels:
             wp.launch(dt_partial_min, level.shape[0], inputs=[src, n], outputs=[level], device=m.device)
             src, n = level, level.shape[0]
-        wp.launch(dt_finalize, 1, inputs=[src, float(m.controls.tssfac), float(m.controls.dt_max)],
+        wp.launch(dt_finalize, 1, inputs=[src, float(m.controls.tssfac), float(m.controls.dt_max), int(m.dt_max_curve), m.curves],
                   outputs=[s.dt, s.time, s.cycle], device=m.device)
 
     def node_update(self, s: State) -> None:

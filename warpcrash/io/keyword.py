@@ -1010,7 +1010,7 @@ def _control_timestep(c: Ctx) -> None:
         if dt2ms:
             ctl.dt2ms = abs(dt2ms)
         if lctm:
-            c.r._warn(f"{c.where(c.cards[0])}: LCTM (dt cap curve) not supported; ignored")
+            ctl.dt_max_curve = int(lctm) + c.tr.off("curve")
 
 
 def _control_hourglass(c: Ctx) -> None:

@@ -37,15 +37,19 @@ def write(model, path: str) -> None:
     out = ["*KEYWORD\n", "$ written by warpcrash; units as the model's (default mm, ms, kg, kN, GPa)\n"]
     c = b.controls
     out += ["*CONTROL_TERMINATION\n", _row(c.end_time)]
-    out += ["*CONTROL_TIMESTEP\n", _row(0.0, c.tssfac, 0, 0.0, c.dt2ms)]
+    free_curve = [max(list(b.curves) + [0]) + 1]  # ids for the flat curves written here
+    lctm = c.dt_max_curve or 0
+    if c.dt_max and not lctm:  # a constant cap is a flat LCTM curve
+        lctm = free_curve[0]
+        free_curve[0] += 1
+        out += ["*DEFINE_CURVE\n", _row(lctm, 0, 1.0, 1.0), _row(0.0, c.dt_max), _row(1e20, c.dt_max)]
+    out += ["*CONTROL_TIMESTEP\n", _row(0.0, c.tssfac, 0, 0.0, c.dt2ms, lctm)]
     out += ["*CONTROL_BULK_VISCOSITY\n", _row(c.bulk_q1, c.bulk_q2)]
     if c.mass_damping:
         out += ["*DAMPING_GLOBAL\n", _row(0, c.mass_damping)]
     if c.glstat_dt:
         for kw in ("GLSTAT", "MATSUM", "NODOUT", "RWFORC"):
             out += [f"*DATABASE_{kw}\n", _row(c.glstat_dt)]
-    if c.dt_max:
-        out.append(f"$ warpcrash dt_max = {c.dt_max!r} has no plain LS-DYNA field (use LCTM); not written\n")
     ids = np.concatenate(b._node_ids) if b._node_ids else np.zeros(0, np.int64)
     xyz = np.concatenate(b._node_xyz) if b._node_xyz else np.zeros((0, 3))
     next_id = int(ids.max()) + 1 if len(ids) else 1
@@ -168,7 +172,8 @@ def write(model, path: str) -> None:
     if any(g):
         lc = b.gravity_lcid
         if lc is None:  # constant body load: a flat curve
-            lc = max(list(b.curves) + [0]) + 1
+            lc = free_curve[0]
+            free_curve[0] += 1
             out += ["*DEFINE_CURVE\n", _row(lc, 0, 1.0, 1.0), _row(0.0, 1.0), _row(1e20, 1.0)]
         for k, axis in enumerate("XYZ"):
             if g[k]:

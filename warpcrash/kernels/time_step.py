@@ -6,7 +6,7 @@ single-address atomic is hot in the cycle.
 """
 import warp as wp
 
-from .common import BIG_DT
+from .common import BIG_DT, CurveTable, curve_value
 
 wp.set_module_options({"enable_backward": False})
 
@@ -29,17 +29,22 @@ def dt_finalize(
     partial: wp.array(dtype=float),
     scale: float,
     dt_max: float,
+    dt_max_curve: int,
+    curves: CurveTable,
     dt: wp.array(dtype=float),
     time: wp.array(dtype=wp.float64),
     cycle: wp.array(dtype=int),
 ):
-    """dt^{n+1/2} = min(TSSFAC * min_e dt_e, DTMAX); shift dt history, advance time and cycle."""
+    """dt^{n+1/2} = min(TSSFAC * min_e dt_e, DTMAX or LCTM(t^n)); shift dt history, advance time and cycle."""
     mn = float(BIG_DT)
     for k in range(partial.shape[0]):
         mn = wp.min(mn, partial[k])
     h = scale * mn
-    if dt_max > 0.0:
-        h = wp.min(h, dt_max)
+    cap = dt_max
+    if dt_max_curve >= 0:
+        cap = curve_value(curves, dt_max_curve, float(time[0]))
+    if cap > 0.0:
+        h = wp.min(h, cap)
     dt[0] = dt[1]
     dt[1] = h
     time[0] = time[0] + wp.float64(h)
