@@ -68,6 +68,19 @@ def build_plate(n_target: int, device: str):
     return b.finalize(device)
 
 
+def build_tube(n_target: int, device: str):
+    """scenarios/tube_crush.py (50 x 50 x 1.5 mm steel tube, 200 mm, moving rigid wall, single
+    surface contact) meshed finely enough for about ``n_target`` shells."""
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenarios"))
+    import tube_crush
+
+    h = (4.0 * tube_crush.B * tube_crush.L / n_target) ** 0.5
+    return tube_crush.build(h=h).finalize(device)
+
+
 def build_block(n_target: int, device: str, plastic: bool = True):
     n = max(int(round(n_target ** (1.0 / 3.0))), 1)
     nx, ny, nz = n, n, max(int(round(n_target / (n * n))), 1)
@@ -103,7 +116,15 @@ def copy_bandwidth(device: str) -> float:
 
 def time_stages(solver, s, device: str, cycles: int) -> dict:
     """Per-stage device time [us/cycle] from events around each stage (uncaptured launches)."""
-    stages = {"elements": solver.element_forces, "time_step": solver.time_step, "nodes": solver.node_update}
+    stages = {"elements": solver.element_forces, "contact": solver.contact_forces, "time_step": solver.time_step,
+              "nodes": solver.node_update}
+    if solver.model.contacts:  # the broad phase runs once every CONTACT_REBUILD_CYCLES cycles
+        from warpcrash.solver import CONTACT_REBUILD_CYCLES
+
+        stages["broad"] = solver.rebuild_contact
+        scale = {"broad": 1.0 / CONTACT_REBUILD_CYCLES}
+    else:
+        scale = {}
     dev = wp.get_device(device)
     out = {}
     if dev.is_cuda:
@@ -117,13 +138,13 @@ def time_stages(solver, s, device: str, cycles: int) -> dict:
                 wp.record_event(e1)
                 wp.synchronize_event(e1)
                 tot += wp.get_event_elapsed_time(e0, e1)
-            out[name] = 1e3 * tot / cycles
+            out[name] = 1e3 * tot / cycles * scale.get(name, 1.0)
         return out
     for name, fn in stages.items():
         t0 = time.perf_counter()
         for _ in range(cycles):
             fn(s)
-        out[name] = 1e6 * (time.perf_counter() - t0) / cycles
+        out[name] = 1e6 * (time.perf_counter() - t0) / cycles * scale.get(name, 1.0)
     return out
 
 
@@ -136,12 +157,16 @@ def state_bytes(model, s) -> int:
     return tot
 
 
-def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex") -> dict:
-    model = build_plate(n_target, device) if kind == "shell" else build_block(n_target, device)
+def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex", precrush: float = 0.0) -> dict:
+    build = {"shell": build_plate, "tube": build_tube, "hex": build_block}[kind]
+    model = build(n_target, device)
     solver = wc.ExplicitSolver(model)
     cuda = wp.get_device(device).is_cuda
     s = model.state()
     solver.advance(s, 64, use_graph=cuda)  # warm-up (compile, capture)
+    if precrush > 0.0:  # let folds (and their contacts) form before timing
+        while float(s.time.numpy()[0]) < precrush:
+            solver.advance(s, 2000, use_graph=cuda)
     wp.synchronize_device(device)
     t0 = time.perf_counter()
     solver.advance(s, cycles, use_graph=cuda)
@@ -176,7 +201,8 @@ def main():
     p.add_argument("--device", default="cuda" if wp.is_cuda_available() else "cpu")
     p.add_argument("--sizes", default=None)
     p.add_argument("--cycles", type=int, default=200)
-    p.add_argument("--kinds", default="hex,shell", help="problem families: hex (solid block), shell (plate)")
+    p.add_argument("--kinds", default="hex,shell", help="problem families: hex (solid block), shell (plate), tube (crush with contact)")
+    p.add_argument("--precrush", type=float, default=1.5, help="tube: simulated time [ms] before timing, so folds are in contact")
     a = p.parse_args()
     dev = a.device
     cuda = wp.get_device(dev).is_cuda
@@ -185,14 +211,15 @@ def main():
     print(f"device {wp.get_device(dev).name}  copy bandwidth {bw / 1e12:.2f} TB/s  warp {wp.__version__}")
     if cuda:
         print(f"captured vs uncaptured glstat max rel diff: {captured_equals_uncaptured(dev):.2e}")
-    print(f"{'kind':>5} {'elements':>9} {'nodes':>9} {'us/cycle':>9} {'elem-cyc/s':>11} {'elem%':>6} {'dt%':>5} {'node%':>6} {'mem MB':>7} {'floor us':>8} {'x floor':>7}")
+    print(f"{'kind':>5} {'elements':>9} {'nodes':>9} {'us/cycle':>9} {'elem-cyc/s':>11} {'elem%':>6} {'cont%':>6} {'dt%':>5} {'node%':>6} {'mem MB':>7} {'floor us':>8} {'x floor':>7}")
     for kind in a.kinds.split(","):
         for n in sizes:
-            r = bench(n, dev, a.cycles if cuda else max(a.cycles // 10, 10), bw, kind)
+            r = bench(n, dev, a.cycles if cuda else max(a.cycles // 10, 10), bw, kind, a.precrush if kind == "tube" else 0.0)
             sh = r["share"]
+            cont = sh.get("contact", 0.0) + sh.get("broad", 0.0)
             ratio = r["us"] / r["floor"] if math.isfinite(r["floor"]) else float("nan")
             print(f"{kind:>5} {r['elements']:9d} {r['nodes']:9d} {r['us']:9.1f} {r['ecps']:11.3e} {100 * sh['elements']:6.1f} "
-                  f"{100 * sh['time_step']:5.1f} {100 * sh['nodes']:6.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}",
+                  f"{100 * cont:6.1f} {100 * sh['time_step']:5.1f} {100 * sh['nodes']:6.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}",
                   flush=True)
 
 

@@ -62,3 +62,73 @@ def build(h: float = H, length: float = L, end_time: float = 10.0, speed: float 
     b.controls.end_time = end_time
     b.controls.glstat_dt = 0.1
     return b
+
+
+def formulas() -> tuple[float, float]:
+    """Mean crush force [kN] of Wierzbicki-Abramowicz (9.56) and Abramowicz-Jones (13.06, with the
+    effective crushing distance) for this tube: k sigma0 t^(5/3) b^(1/3)."""
+    base = SIGMA0 * T ** (5.0 / 3.0) * B ** (1.0 / 3.0)
+    return 9.56 * base, 13.06 * base
+
+
+def crush_history(model, end_time: float, every: int = 25):
+    """Run and sample the wall: (stroke [mm], force on the wall [kN], solver, state)."""
+    from warpcrash import ExplicitSolver
+
+    solver = ExplicitSolver(model)
+    s = model.state()
+    stroke, force = [], []
+    t = 0.0
+    while t < end_time:
+        solver.advance(s, every)
+        t = float(s.time.numpy()[0])
+        stroke.append(-float(s.wall_disp.numpy()[0, 2]))
+        force.append(float(s.wall_force.numpy()[0].sum(axis=0)[2]))
+    return np.asarray(stroke), np.asarray(force), solver, s
+
+
+def mean_force(stroke, force, start: float = 10.0) -> float:
+    """Crush work over the stroke beyond ``start`` mm divided by that stroke (the first fold's peak
+    is left out as in the formulas' steady state)."""
+    sel = stroke >= start
+    d, f = stroke[sel], force[sel]
+    return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(d)) / (d[-1] - d[0]))
+
+
+def force_peaks(stroke, force, window: float = 2.0) -> int:
+    """Number of force peaks of the history (averaged over ``window`` mm of stroke) that rise above
+    the mean force after having fallen below 0.7 of it: one per fold lobe."""
+    grid = np.arange(stroke[0], stroke[-1], 0.1)
+    f = np.interp(grid, stroke, force)
+    k = max(1, int(round(window / 0.1)))
+    f = np.convolve(f, np.ones(k) / k, mode="same")
+    fm = mean_force(stroke, force)
+    peaks, armed = 0, True
+    for val in f[k:-k]:
+        if armed and val > fm:
+            peaks += 1
+            armed = False
+        elif val < 0.7 * fm:
+            armed = True
+    return peaks
+
+
+def main():
+    import sys
+
+    import warp as wp
+
+    wp.config.quiet = True
+    dev = sys.argv[1] if len(sys.argv) > 1 else ("cuda" if wp.is_cuda_available() else "cpu")
+    h = float(sys.argv[2]) if len(sys.argv) > 2 else H
+    end = float(sys.argv[3]) if len(sys.argv) > 3 else 14.0
+    m = build(h=h, end_time=end).finalize(dev)
+    stroke, force, _, s = crush_history(m, end)
+    wa, aj = formulas()
+    pm = mean_force(stroke, force)
+    print(f"{m.shell_count} shells, stroke {stroke[-1]:.1f} mm, mean force {pm:.2f} kN = {pm / aj:.3f} AJ = {pm / wa:.3f} WA, "
+          f"{force_peaks(stroke, force)} peaks")
+
+
+if __name__ == "__main__":
+    main()

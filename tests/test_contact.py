@@ -242,3 +242,17 @@ def test_friction_decays_from_static_to_dynamic(device):
         x += h * (k1x + 2 * k2x + 2 * k3x + k4x) / 6
         v += h * (k1v + 2 * k2v + 2 * k3v + k4v) / 6
     assert abs(u_slide / x - 1.0) < 0.02
+
+
+def test_two_runs_give_identical_glstat_and_rcforc(tmp_path):
+    """CPU: the same contact model run twice writes byte-identical glstat and rcforc (the GPU's
+    run-to-run spread, from the order of atomic force sums, is measured in benchmarks/gpu_checks.py)."""
+    out = []
+    for k in range(2):
+        b, nids, grid = block_on_plate(mu=0.3, v0=2.0)
+        b.controls.end_time = 0.3
+        wc.simulate(b.finalize("cpu"), str(tmp_path / str(k)))
+        out.append([(tmp_path / str(k) / f).read_bytes() for f in ("glstat.csv", "rcforc.csv")])
+    assert out[0] == out[1]
+    _, rc = read_csv(str(tmp_path / "0" / "rcforc.csv"))
+    assert np.allclose(rc[rc[:, 5] == 1, 2:5], -rc[rc[:, 5] == 2, 2:5])  # both sides reported

@@ -2,7 +2,8 @@
 
 glstat.csv  time, dt, kinetic, internal, hourglass, damping, sliding, external_work, eroded_internal,
             total, energy_ratio, added_mass
-rcforc.csv  time, contact_id, fx fy fz                       (contact force on the slave side)
+rcforc.csv  time, contact_id, fx fy fz, side                 (contact force on each side: side 1 the
+            slave nodes, side 2 the master segments = minus side 1)
 matsum.csv  time, part_id, internal, kinetic, hourglass
 nodout.csv  time, node_id, x y z, vx vy vz, ax ay az        (*DATABASE_HISTORY_NODE nodes)
 rwforc.csv  time, wall_id, fx fy fz, normal                 (force on the wall)
@@ -138,7 +139,7 @@ class ResultWriter:
         self._rcforc = None
         if model.contacts:
             F = u.force
-            self._rcforc = self._open("rcforc.csv", [f"time[{t}]", "contact_id", f"fx[{F}]", f"fy[{F}]", f"fz[{F}]"])
+            self._rcforc = self._open("rcforc.csv", [f"time[{t}]", "contact_id", f"fx[{F}]", f"fy[{F}]", f"fz[{F}]", "side[-]"])
         self._rwforc = None
         if len(model.wall_ids):
             F = u.force
@@ -182,7 +183,8 @@ class ResultWriter:
         if self._rcforc is not None:
             for c, cf in zip(m.contacts, s.contact_force):
                 F = cf.numpy().astype(np.float64).sum(axis=0)  # on the slave side
-                self._rcforc.writerow([f"{snap.time:.9g}", c.cid, *(f"{v:.9g}" for v in F)])
+                self._rcforc.writerow([f"{snap.time:.9g}", c.cid, *(f"{v:.9g}" for v in F), 1])
+                self._rcforc.writerow([f"{snap.time:.9g}", c.cid, *(f"{-v:.9g}" for v in F), 2])
         if self._rwforc is not None:
             for wid, F, normal in wall_force_totals(m, s):
                 self._rwforc.writerow([f"{snap.time:.9g}", int(wid), *(f"{c:.9g}" for c in F), f"{normal:.9g}"])
