@@ -19,7 +19,7 @@ MASS = 250.0  # crushing mass [kg]: 12.5 kJ, several times the crush energy of 1
 
 def build(h: float = H, length: float = L, end_time: float = 10.0, speed: float = SPEED, mass: float = MASS) -> ModelBuilder:
     """The tube meshed with square shells of about ``h`` mm, fixed at z = 0, hit at z = ``length``
-    by the wall (wall id 1); a 0.1 mm dent 20 mm below the top triggers the first fold."""
+    by the wall (wall id 1); a 0.1 mm dent 8 mm below the top (about half a fold) triggers the first fold."""
     b = ModelBuilder()
     b.add_material_piecewise_linear_plasticity(1, 7.85e-6, 210.0, 0.3, sigy=SIGMA0, etan=0.0)
     b.add_section_shell(1, T, nip=5)
@@ -44,7 +44,7 @@ def build(h: float = H, length: float = L, end_time: float = 10.0, speed: float 
     pts[:, :, :2] = xy[None]
     pts[:, :, 2] = z[:, None]
     # trigger: 0.1 mm inward dent on two opposite faces near the top
-    dent = 0.1 * np.exp(-((z - (length - 20.0)) / 5.0) ** 2)
+    dent = 0.1 * np.exp(-((z - (length - 8.0)) / 4.0) ** 2)
     on_x = np.isclose(np.abs(xy[:, 0]), B / 2)
     pts[:, on_x, 0] -= np.sign(xy[on_x, 0])[None] * dent[:, None]
     b.add_nodes(ids.ravel(), pts.reshape(-1, 3))

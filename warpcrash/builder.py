@@ -102,6 +102,12 @@ class ModelBuilder:
         self.walls: list[RigidWall] = []
         self.contacts: list[dict] = []
         self.history_nodes: list[int] = []
+        self.rigid_merges: list[tuple[int, int]] = []  # *CONSTRAINED_RIGID_BODIES (master, slave part)
+        self.nodal_rigid_bodies: list[tuple[int, np.ndarray]] = []  # *CONSTRAINED_NODAL_RIGID_BODY
+        self.extra_nodes: list[tuple[int, np.ndarray]] = []  # *CONSTRAINED_EXTRA_NODES (part, nodes)
+        self.joints: list[dict] = []  # *CONSTRAINED_JOINT_*
+        self.spotwelds: list[dict] = []  # *CONSTRAINED_SPOTWELD
+        self.joint_stiffness: list[dict] = []  # rotational spring/damper/stop between rigid bodies
 
     # ---------------------------------------------------------------- nodes, curves, sets
     def add_node(self, nid: int, x: float, y: float, z: float) -> None:
@@ -176,6 +182,79 @@ class ModelBuilder:
         """*MAT_CRUSHABLE_FOAM (063): LCID yield stress vs volumetric strain (1 - V/V0), TSC tension
         cutoff [GPa], DAMP viscous damping coefficient (0.05..0.5 recommended)."""
         return self._add_material(mid, 63, "*MAT_CRUSHABLE_FOAM", dict(ro=ro, e=e, pr=pr, tsc=tsc, damp=damp), lcid)
+
+    def add_material_rigid(self, mid: int, ro: float, e: float = 210.0, pr: float = 0.3, cmo: int = 0,
+                           con1: int = 0, con2: int = 0) -> int:
+        """*MAT_RIGID (020): RO, E, PR (E, PR only for contact stiffness); CMO = 1 with CON1 / CON2
+        constrains the body's global translations / rotations (0 free, 1 x, 2 y, 3 z, 4 xy, 5 yz,
+        6 zx, 7 all)."""
+        key = "*MAT_RIGID"
+        if cmo not in (0, 1):
+            raise InputError(f"{key} {mid}: CMO = {cmo} is not supported (0, or 1: global constraints)")
+        for name, v in (("CON1", con1), ("CON2", con2)):
+            if int(v) != v or not (0 <= v <= 7):
+                raise InputError(f"{key} {mid}: {name} = {v} must be an integer 0..7")
+        if cmo == 0:
+            con1 = con2 = 0
+        return self._add_material(mid, 20, key, dict(ro=ro, e=e, pr=pr, con1=int(con1), con2=int(con2)))
+
+    def merge_rigid_bodies(self, pidm: int, pids: int) -> None:
+        """*CONSTRAINED_RIGID_BODIES: rigid part ``pids`` moves with rigid part ``pidm``."""
+        self.rigid_merges.append((int(pidm), int(pids)))
+
+    def add_nodal_rigid_body(self, pid: int, nodes) -> int:
+        """*CONSTRAINED_NODAL_RIGID_BODY: the nodes (ids or {'set': sid}) move as one rigid body with
+        the nodes' masses."""
+        self.nodal_rigid_bodies.append((int(pid), self._nodes_of(nodes, f"*CONSTRAINED_NODAL_RIGID_BODY {pid}")))
+        return pid
+
+    def add_extra_nodes(self, pid: int, nodes) -> None:
+        """*CONSTRAINED_EXTRA_NODES: the nodes move with rigid part ``pid`` (their masses join it)."""
+        self.extra_nodes.append((int(pid), self._nodes_of(nodes, f"*CONSTRAINED_EXTRA_NODES {pid}")))
+
+    def add_joint(self, jid: int, kind: str, nodes, rps: float = 1.0) -> int:
+        """*CONSTRAINED_JOINT_SPHERICAL (nodes N1 N2), _REVOLUTE (N1 N2 N3 N4: pairs N1-N2 and N3-N4 on
+        the axis) or _TRANSLATIONAL (N1..N6: three pairs, free along N1 -> N3): penalty springs
+        k = 0.1 RPS m* / dt^2 between the pairs (node ids; N1, N3, N5 on the first body)."""
+        need = {"spherical": 2, "revolute": 4, "translational": 6}
+        key = f"*CONSTRAINED_JOINT_{kind.upper()} {jid}"
+        if kind not in need:
+            raise InputError(f"*CONSTRAINED_JOINT {jid}: kind {kind!r} unknown (spherical, revolute, translational)")
+        nodes = [int(n) for n in nodes]
+        if len(nodes) != need[kind]:
+            raise InputError(f"{key}: needs {need[kind]} nodes, got {len(nodes)}")
+        if rps <= 0.0:
+            raise InputError(f"{key}: RPS must be > 0")
+        self.joints.append(dict(jid=int(jid), kind=kind, nodes=nodes, rps=float(rps)))
+        return jid
+
+    def add_spotweld(self, wid: int, n1: int, n2: int, sn: float = 0.0, ss: float = 0.0, n: float = 2.0,
+                     m: float = 2.0, tf: float = 1.0e20) -> int:
+        """*CONSTRAINED_SPOTWELD: nodes n1, n2 held together until (|f_n|/SN)^N + (|f_s|/SS)^M >= 1
+        (SN or SS 0: that term is left out; both 0: never) or the time TF [ms]."""
+        key = f"*CONSTRAINED_SPOTWELD {wid}"
+        if n1 == n2:
+            raise InputError(f"{key}: both nodes are {n1}")
+        if sn < 0.0 or ss < 0.0 or n <= 0.0 or m <= 0.0:
+            raise InputError(f"{key}: SN, SS must be >= 0 and the exponents N, M > 0")
+        self.spotwelds.append(dict(wid=int(wid), n1=int(n1), n2=int(n2), sn=float(sn), ss=float(ss), n=float(n),
+                                   m=float(m), tf=float(tf) if tf > 0.0 else 1.0e20))
+        return wid
+
+    def add_joint_stiffness(self, sid: int, pida: int, pidb: int, axis, k: float = 0.0, c: float = 0.0,
+                            stop: float = 0.0, k_stop: float = 0.0) -> int:
+        """Rotational spring k [kN mm/rad], damper c [kN mm ms/rad] and stop angle [rad] with stop
+        stiffness k_stop about ``axis`` (global at t = 0, moving with rigid part ``pida``) between the
+        rigid bodies of parts ``pida`` and ``pidb`` (the steering's FTSPRING, FTDAMP, FSPTB;
+        LS-DYNA *CONSTRAINED_JOINT_STIFFNESS_GENERALIZED about one axis)."""
+        a = np.asarray(axis, np.float64)
+        if a.shape != (3,) or np.linalg.norm(a) == 0.0:
+            raise InputError(f"*CONSTRAINED_JOINT_STIFFNESS {sid}: axis has zero length")
+        if min(k, c, stop, k_stop) < 0.0:
+            raise InputError(f"*CONSTRAINED_JOINT_STIFFNESS {sid}: k, c, stop and k_stop must be >= 0")
+        self.joint_stiffness.append(dict(sid=int(sid), pida=int(pida), pidb=int(pidb), axis=tuple(a / np.linalg.norm(a)),
+                                         k=float(k), c=float(c), stop=float(stop), k_stop=float(k_stop)))
+        return sid
 
     def add_material_spring_elastic(self, mid: int, k: float) -> int:
         """*MAT_SPRING_ELASTIC (S01): K [kN/mm]."""
@@ -583,7 +662,7 @@ class ModelBuilder:
         else:
             hex_ids, hex_conn_ids, hex_pid = np.zeros(0, np.int64), np.zeros((0, 8), np.int64), np.zeros(0, np.int64)
         nh = len(hex_ids)
-        hex_part, _ = family_parts(hex_pid, hex_ids, "*ELEMENT_SOLID", "solid", "*SECTION_SOLID", (1, 24, 63), "solid")
+        hex_part, _ = family_parts(hex_pid, hex_ids, "*ELEMENT_SOLID", "solid", "*SECTION_SOLID", (1, 20, 24, 63), "solid")
         hex_nodes = np.zeros((nh, 8), np.int32)
         if nh:
             ids = hex_conn_ids.reshape(-1)
@@ -706,6 +785,8 @@ class ModelBuilder:
                       outputs=[vol, det_min, dt_el], device=d)
         vol_h, det_h, dt_h = vol.numpy(), det_min.numpy(), dt_el.numpy()
         if nh:
+            dt_h = np.where(mat_law[part_mat[hex_part]] == 20, np.inf, dt_h)  # rigid: no dt limit, no mass scaling
+        if nh:
             bad = np.nonzero((det_h <= 0.0) | (vol_h <= 0.0))[0]
             if len(bad):
                 e = bad[0]
@@ -727,7 +808,7 @@ class ModelBuilder:
         part_shear = np.full(npart, 5.0 / 6.0, np.float32)
         part_tupd = np.zeros(npart, np.int32)
         quad_z, quad_w = [0.0], [2.0]
-        sh_part, sh_found = family_parts(sh_pid, sh_ids, "*ELEMENT_SHELL", "shell", "*SECTION_SHELL", (1, 24), "shell")
+        sh_part, sh_found = family_parts(sh_pid, sh_ids, "*ELEMENT_SHELL", "shell", "*SECTION_SHELL", (1, 20, 24), "shell")
         for pid, pi, sec in sh_found:
             part_ip_start[pi], part_nip[pi] = len(quad_z), sec["nip"]
             quad_z.extend(sec["z"])
@@ -760,7 +841,7 @@ class ModelBuilder:
         part_area = np.zeros(npart)
         part_iyz = np.zeros((npart, 2))
         sec_y, sec_z, sec_w = [0.0], [0.0], [0.0]
-        bm_part, bm_found = family_parts(bm_pid, bm_ids, "*ELEMENT_BEAM", "beam", "*SECTION_BEAM", (1, 24), "beam")
+        bm_part, bm_found = family_parts(bm_pid, bm_ids, "*ELEMENT_BEAM", "beam", "*SECTION_BEAM", (1, 20, 24), "beam")
         for pid, pi, sec in bm_found:
             y, z, w, A, Iy, Iz, J = sec["pts"]
             part_sp_start[pi], part_sp_count[pi] = len(sec_y), len(w)
@@ -909,6 +990,24 @@ class ModelBuilder:
         if nh + nd + nsh + nbm == 0 and self.controls.dt_max <= 0.0 and self.controls.dt_max_curve is None:
             raise InputError("*CONTROL_TIMESTEP: a model without elements needs a maximum time step (dt_max)")
 
+        # rigid bodies (host assembly; warpcrash/rigid.py)
+        from . import rigid as rigid_mod
+
+        rbs = rigid_mod.build(self, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_part, sh_nodes,
+                              sh_part, sh_t, bm_nodes, bm_part, part_area, node_index)
+        if rbs is not None:
+            on_rb = rbs.node_body >= 0
+            bad = np.nonzero(on_rb & (bc_mask != 0))[0]
+            if len(bad):
+                raise InputError(f"*BOUNDARY_SPC: node {int(node_ids[bad[0]])} belongs to rigid body "
+                                 f"'{rbs.labels[rbs.node_body[bad[0]]]}'; constrain the body with *MAT_RIGID CMO/CON1/CON2")
+            bad = np.nonzero(on_rb & ((pm_index >= 0) | (load_index >= 0)))[0]
+            if len(bad):
+                raise InputError(f"node {int(node_ids[bad[0]])} of rigid body '{rbs.labels[rbs.node_body[bad[0]]]}': "
+                                 "prescribed motion and nodal loads on rigid-body nodes are not supported yet")
+        from . import constraints as constraints_mod
+
+        cons = constraints_mod.build(self, xyz, node_mass, bc_mask, rbs, node_index, part_index, sh_nodes)
         arr = lambda a, dt: wp.array(a, dtype=dt, device=d)  # noqa: E731
         contacts = self._contact_interfaces(d, node_ids, xyz, node_index, part_ids, part_index, hex_nodes, hex_part, vol.numpy() if nh else np.zeros(0), sh_nodes, sh_part, sh_t)
         model = Model(
@@ -1000,6 +1099,8 @@ class ModelBuilder:
             inertia_host=inertia,
             source=self,
             contacts=contacts,
+            rigid=rbs,
+            constraints=cons,
             node_mass_host=node_mass,
             added_mass_per_part=added_per_part,
             node_part_share=node_part_share,
@@ -1088,6 +1189,9 @@ class ModelBuilder:
             P = xyz[seg]
             size = np.linalg.norm(P[:, 2] - P[:, 0], axis=1).max()
             hmax = float(np.concatenate(half).max()) + float(shell_half[slave].max()) if len(slave) else 0.0
+            # reach: half a diagonal (centroid to the farthest point of a segment), the thickness
+            # offsets, and a margin of half a diagonal for the motion between broad-phase rebuilds
+            # (10 cycles: safe below ~5% of the wave speed, ~300 m/s relative in steel)
             radius = 0.5 * size + hmax + 0.5 * size
             scale = c["slsfac"]
             out.append(ContactInterface(

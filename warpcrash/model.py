@@ -202,6 +202,12 @@ class Model:
     curves: object = None  # kernels.common.CurveTable over c_start, c_count, cx, cy
     mats: object = None  # kernels.materials.MaterialTable over mat_law, mat_params, mat_curve
     walls: object = None  # kernels.rigid_wall.WallTable over the wall_* arrays
+    rigid: object = None  # rigid.RigidBodies (host) or None; device tables built in __post_init__
+    rb: object = None  # kernels.rigid_body.RigidBodyTable
+    rb_node_body: wp.array = None  # body index per node or -1 (length 1 without bodies)
+    rb_offset: wp.array = None  # body-frame offset of each body node from the centre [mm], vec3d
+    constraints: dict = None  # constraints.build host arrays (joints, spotwelds, joint stiffness)
+    cons: dict = None  # their device arrays (see _build_constraint_tables)
     source: object = None  # the ModelBuilder this model was finalized from (host; for deck export)
 
     def __post_init__(self):
@@ -219,6 +225,73 @@ class Model:
         w.kind, w.point, w.axis, w.e1, w.radius, w.length = (self.wall_kind, self.wall_point, self.wall_normal,
                                                              self.wall_e1, self.wall_radius, self.wall_length)
         w.mu, w.mass, w.hp, w.hp_start, w.hp_count = self.wall_mu, self.wall_mass, self.wall_hp, self.wall_hp_start, self.wall_hp_count
+        self._build_rigid_tables()
+        self._build_constraint_tables()
+
+    def _build_constraint_tables(self):
+        c = self.constraints or {}
+        d = self.device
+
+        def up(name, dtype, empty_shape):
+            a = c.get(name)
+            if a is None or len(a) == 0:
+                return wp.zeros(empty_shape, dtype=dtype, device=d)
+            return wp.array(np.asarray(a), dtype=dtype, device=d)
+
+        self.cons = dict(
+            joint_pairs=up("joint_pairs", int, (0, 2)), joint_axis=up("joint_axis", int, (0, 2)),
+            joint_scale=up("joint_scale", float, 0), joint_meff=up("joint_meff", float, 0),
+            weld_pairs=up("weld_pairs", int, (0, 2)), weld_normal=up("weld_normal", wp.vec3, 0),
+            weld_meff=up("weld_meff", float, 0), weld_strength=up("weld_strength", wp.vec4, 0),
+            js_bodies=up("js_bodies", int, (0, 2)), js_axis=up("js_axis", wp.vec3d, 0), js_coef=up("js_coef", wp.vec4, 0),
+        )
+
+    @property
+    def joint_pair_count(self) -> int:
+        return 0 if not self.constraints else len(self.constraints["joint_pairs"])
+
+    @property
+    def weld_count(self) -> int:
+        return 0 if not self.constraints else len(self.constraints["weld_pairs"])
+
+    @property
+    def joint_stiffness_count(self) -> int:
+        return 0 if not self.constraints else len(self.constraints["js_bodies"])
+
+    def _build_rigid_tables(self):
+        from .kernels.rigid_body import RigidBodyTable
+
+        d = self.device
+        r = self.rigid
+        t = RigidBodyTable()
+        if r is None:
+            self.rb_node_body = wp.full(1, -1, dtype=int, device=d)
+            self.rb_offset = wp.zeros(1, dtype=wp.vec3d, device=d)
+            i1 = wp.zeros(1, dtype=int, device=d)
+            t.mass, t.inertia, t.inertia_inv = (wp.zeros(1, dtype=wp.float64, device=d), wp.zeros(1, dtype=wp.mat33d, device=d),
+                                                wp.zeros(1, dtype=wp.mat33d, device=d))
+            t.con = t.chunk_body = t.chunk_start = t.chunk_count = t.chunk_nodes = t.body_chunk_start = t.body_chunk_count = i1
+            self.rb = t
+            return
+        x0 = self.x0.numpy()
+        off = np.zeros((len(x0), 3))
+        on = r.node_body >= 0
+        off[on] = x0[on] - r.com[r.node_body[on]]
+        self.rb_node_body = wp.array(r.node_body.astype(np.int32), dtype=int, device=d)
+        self.rb_offset = wp.array(off, dtype=wp.vec3d, device=d)
+        i32 = lambda a: wp.array(np.asarray(a, np.int32), dtype=int, device=d)  # noqa: E731
+        t.mass = wp.array(r.mass, dtype=wp.float64, device=d)
+        t.inertia = wp.array(r.inertia, dtype=wp.mat33d, device=d)
+        t.inertia_inv = wp.array(np.linalg.inv(r.inertia), dtype=wp.mat33d, device=d)
+        t.con = i32(r.con)
+        t.chunk_body, t.chunk_start, t.chunk_count, t.chunk_nodes = (i32(r.chunk_body), i32(r.chunk_start),
+                                                                     i32(r.chunk_count), i32(r.chunk_nodes))
+        t.body_chunk_start, t.body_chunk_count = i32(r.body_chunk_start), i32(r.body_chunk_count)
+        self.rb = t
+
+    @property
+    def rigid_count(self) -> int:
+        return 0 if self.rigid is None else self.rigid.count
 
     @property
     def node_count(self) -> int:
@@ -297,6 +370,8 @@ class Model:
             wall_partial=wp.zeros((max(len(self.wall_ids), 1), WALL_REDUCE_WIDTH), dtype=wp.vec3, device=d),
             wall_work=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.float64, device=d),
             wall_pending=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.float64, device=d),
+            **_rigid_state_arrays(self),
+            **_constraint_state_arrays(self),
             wall_ke=wp.array(0.5 * self.wall_mass.numpy().astype(np.float64) * (self.wall_v0 ** 2).sum(axis=1), dtype=wp.float64, device=d),
             stress=wp.zeros(nh, dtype=vec6, device=d),
             eps_p=wp.zeros(nh, dtype=float, device=d),
@@ -317,6 +392,44 @@ class Model:
             cycle=wp.zeros(1, dtype=int, device=d),
             status=wp.zeros(2, dtype=int, device=d),
         )
+
+
+def _rigid_state_arrays(model) -> dict:
+    """State arrays of the rigid bodies (length 1 placeholders without bodies)."""
+    d = model.device
+    r = model.rigid
+    nb = max(model.rigid_count, 1)
+    nc = max(len(r.chunk_body), 1) if r is not None else 1
+    com = r.com if r is not None else np.zeros((1, 3))
+    L = np.einsum("bij,bj->bi", r.inertia, r.omega0) if r is not None else np.zeros((1, 3))
+    ke = 0.5 * (r.mass * (r.v0 ** 2).sum(1) + (L * r.omega0).sum(1)) if r is not None else np.zeros(1)
+    quat = np.tile([0.0, 0.0, 0.0, 1.0], (nb, 1))
+    return dict(
+        rb_com=wp.array(com, dtype=wp.vec3d, device=d),
+        rb_vel=wp.array(r.v0 if r is not None else np.zeros((1, 3)), dtype=wp.vec3d, device=d),
+        rb_quat=wp.array(quat, dtype=wp.quatd, device=d),
+        rb_L=wp.array(L, dtype=wp.vec3d, device=d),
+        rb_omega=wp.array(r.omega0 if r is not None else np.zeros((1, 3)), dtype=wp.vec3d, device=d),
+        rb_ext_work=wp.zeros(nb, dtype=wp.float64, device=d),
+        rb_ext_pending=wp.zeros(nb, dtype=wp.float64, device=d),
+        rb_ke=wp.array(ke, dtype=wp.float64, device=d),
+        rb_partial_f=wp.zeros(nc, dtype=wp.vec3d, device=d),
+        rb_partial_t=wp.zeros(nc, dtype=wp.vec3d, device=d),
+        rb_extra_t=wp.zeros(nb, dtype=wp.vec3d, device=d),
+    )
+
+
+def _constraint_state_arrays(model) -> dict:
+    d = model.device
+    tf = model.constraints["weld_tf"] if model.weld_count else np.zeros(0)
+    return dict(
+        joint_force=wp.zeros(model.joint_pair_count, dtype=wp.vec3, device=d),
+        weld_failed=wp.zeros(model.weld_count, dtype=int, device=d),
+        weld_fail_time=wp.array(np.asarray(tf, np.float64), dtype=wp.float64, device=d),
+        weld_fn=wp.zeros(model.weld_count, dtype=float, device=d),
+        weld_fs=wp.zeros(model.weld_count, dtype=float, device=d),
+        js_angle=wp.zeros(model.joint_stiffness_count, dtype=float, device=d),
+    )
 
 
 @dataclass
@@ -347,6 +460,27 @@ class State:
     wall_work: wp.array
     wall_pending: wp.array
     wall_ke: wp.array
+    # rigid bodies: centre [mm], velocity [mm/ms], orientation, angular momentum [kg mm^2/ms],
+    # angular velocity [rad/ms] (at t - dt/2), work of gravity and constraints, KE [J]; gather sums
+    rb_com: wp.array
+    rb_vel: wp.array
+    rb_quat: wp.array
+    rb_L: wp.array
+    rb_omega: wp.array
+    rb_ext_work: wp.array
+    rb_ext_pending: wp.array
+    rb_ke: wp.array
+    rb_partial_f: wp.array
+    rb_partial_t: wp.array
+    rb_extra_t: wp.array
+    # constraints: joint pair forces [kN]; spotwelds failed flag, failure time (TF until then) [ms],
+    # normal / shear force [kN]; joint stiffness angle [rad]
+    joint_force: wp.array
+    weld_failed: wp.array
+    weld_fail_time: wp.array
+    weld_fn: wp.array
+    weld_fs: wp.array
+    js_angle: wp.array
     stress: wp.array
     eps_p: wp.array
     hg_stress: wp.array

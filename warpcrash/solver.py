@@ -2,7 +2,9 @@
 read, so it can be captured in a CUDA graph:
 
     forces   : clear f; hex_internal_forces; discrete_forces     (f^n, element dt)
+    joints   : joint_pair_forces; spotweld_forces                (penalty pairs)
     time step: dt_partial_min -> dt_finalize                     (dt^{n+1/2}, t^{n+1})
+    rigid    : rigid_body_gather -> rigid_body_update            (bodies' v, L, q at n+1/2 / n+1)
     nodes    : node_update                                       (a^n, v^{n+1/2}, x^{n+1})
     walls    : wall_force_partial -> moving_wall_update          (moving rigid walls only)
 """
@@ -11,10 +13,12 @@ from __future__ import annotations
 import warp as wp
 
 from .kernels.beam import beam_forces
+from .kernels.constraints import joint_pair_forces, joint_stiffness_torques, spotweld_forces
 from .kernels.contact import contact_nodes_to_segments, segment_centroids
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import shell_bt_forces
 from .kernels.nodes import node_update
+from .kernels.rigid_body import rigid_body_gather, rigid_body_update
 from .kernels.rigid_wall import moving_wall_update, wall_force_partial
 from .kernels.solid_hex import hex_internal_forces
 from .kernels.time_step import dt_finalize, dt_partial_min
@@ -120,6 +124,19 @@ class ExplicitSolver:
                               int(c.soft), float(c.sofscl), float(c.friction), float(c.fd), float(c.dc), float(c.vdc)],
                       outputs=[s.f, s.fc, s.contact_force[k]], device=m.device)
 
+    def constraint_forces(self, s: State) -> None:
+        """Penalty joints and spotwelds (node-pair springs, kernels/constraints.py)."""
+        m = self.model
+        c = m.cons
+        if m.joint_pair_count:
+            wp.launch(joint_pair_forces, m.joint_pair_count,
+                      inputs=[c["joint_pairs"], c["joint_axis"], c["joint_scale"], c["joint_meff"], s.x, s.dt],
+                      outputs=[s.f, s.joint_force], device=m.device)
+        if m.weld_count:
+            wp.launch(spotweld_forces, m.weld_count,
+                      inputs=[c["weld_pairs"], c["weld_normal"], c["weld_meff"], c["weld_strength"], s.x, s.dt, s.time],
+                      outputs=[s.f, s.weld_failed, s.weld_fail_time, s.weld_fn, s.weld_fs], device=m.device)
+
     def time_step(self, s: State) -> None:
         """dt^{n+1/2} = TSSFAC min_e dt_e (hierarchical reduction), t^{n+1} = t^n + dt."""
         m = self.model
@@ -131,6 +148,26 @@ class ExplicitSolver:
         wp.launch(dt_finalize, 1, inputs=[src, float(m.controls.tssfac), float(m.controls.dt_max), int(m.dt_max_curve), m.curves],
                   outputs=[s.dt, s.time, s.cycle], device=m.device)
 
+    def rigid_bodies(self, s: State) -> None:
+        """Rigid bodies: gather nodal forces per body, integrate the 6-DOF motion (before the node
+        update, which places the bodies' nodes)."""
+        m = self.model
+        if not m.rigid_count:
+            return
+        s.rb_extra_t.zero_()
+        if m.joint_stiffness_count:
+            c = m.cons
+            wp.launch(joint_stiffness_torques, m.joint_stiffness_count,
+                      inputs=[c["js_bodies"], c["js_axis"], c["js_coef"], s.rb_quat, s.rb_omega],
+                      outputs=[s.rb_extra_t, s.js_angle], device=m.device)
+        wp.launch(rigid_body_gather, len(m.rigid.chunk_body), inputs=[m.rb, s.f, s.moment, s.x, s.rb_com],
+                  outputs=[s.rb_partial_f, s.rb_partial_t], device=m.device)
+        wp.launch(rigid_body_update, m.rigid_count,
+                  inputs=[m.rb, s.rb_partial_f, s.rb_partial_t, s.rb_extra_t, wp.vec3(*m.gravity), int(m.gravity_curve),
+                          m.curves, s.dt, s.time],
+                  outputs=[s.rb_com, s.rb_vel, s.rb_quat, s.rb_L, s.rb_omega, s.rb_ext_work, s.rb_ext_pending, s.rb_ke],
+                  device=m.device)
+
     def node_update(self, s: State) -> None:
         """Central difference update with BCs, gravity, damping and rigid walls."""
         m = self.model
@@ -140,6 +177,7 @@ class ExplicitSolver:
             inputs=[m.mass, m.bc_mask, m.pm_index, m.pm_curve, m.pm_scale, wp.vec3(*m.gravity), int(m.gravity_curve),
                     float(m.controls.mass_damping), m.wall_mask, m.walls, s.wall_disp, s.wall_vel,
                     m.load_index, m.load_curve, m.load_scale, m.inertia,
+                    m.rb_node_body, m.rb_offset, s.rb_com, s.rb_quat, s.rb_omega,
                     m.curves, s.dt, s.time, s.f, s.moment],
             outputs=[s.x, s.v, s.a, s.omega, s.alpha, s.fc, s.contact_work, s.contact_pending, s.ext_work, s.ext_pending, s.damp_work, s.damp_pending, s.wall_force, s.status],
             device=m.device,
@@ -153,7 +191,9 @@ class ExplicitSolver:
         """One cycle, in place: forces at t, dt, a = F/m, v at t+dt/2, x at t+dt."""
         self.element_forces(s)
         self.contact_forces(s)
+        self.constraint_forces(s)
         self.time_step(s)
+        self.rigid_bodies(s)
         self.node_update(s)
 
     # ------------------------------------------------------------------ many cycles

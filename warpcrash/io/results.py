@@ -84,8 +84,18 @@ def energy_snapshot(model: Model, s: State) -> EnergySnapshot:
         failed = s.bm_failed.numpy() != 0
         part_ie += np.bincount(model.bm_part_host[~failed], weights=ie[~failed], minlength=npart)
         eroded += float(ie[failed].sum())
+    rb_ke = rb_work = 0.0
+    if model.rigid_count:
+        # rigid-body nodes carry no kinetic energy of their own: the bodies' (element-integrated
+        # mass and inertia) replaces it
+        ke_node = np.where(model.rigid.node_body >= 0, 0.0, ke_node)
+        body_ke = s.rb_ke.numpy()
+        rb_ke, rb_work = float(body_ke.sum()), float(s.rb_ext_work.numpy().sum())
     sn, sp, frac = model.node_part_share
     part_ke = np.bincount(sp, weights=ke_node[sn] * frac, minlength=npart) if len(sn) else np.zeros(npart)
+    if model.rigid_count:
+        fp = model.rigid.first_part
+        np.add.at(part_ke, fp[fp >= 0], body_ke[fp >= 0])
     # moving rigid walls: their kinetic energy and the work the nodes did on them
     wall_ke = wall_work = 0.0
     if len(model.wall_ids):
@@ -94,12 +104,12 @@ def energy_snapshot(model: Model, s: State) -> EnergySnapshot:
     return EnergySnapshot(
         time=t_new - dt[1],
         dt=float(dt[1]),
-        kinetic=float(ke_node.sum()) + wall_ke,
+        kinetic=float(ke_node.sum()) + wall_ke + rb_ke,
         internal=float(part_ie.sum()),
         hourglass=float(part_hg.sum()),
         damping=float(s.damp_work.numpy().sum()),
         sliding=-float(s.contact_work.numpy().sum()) if model.contacts else 0.0,
-        external_work=float(s.ext_work.numpy().sum()) + wall_work,
+        external_work=float(s.ext_work.numpy().sum()) + wall_work + rb_work,
         eroded_internal=eroded,
         added_mass=float(model.added_mass_per_part.sum()),
         cycle=int(s.cycle.numpy()[0]),

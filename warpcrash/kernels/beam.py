@@ -12,6 +12,7 @@ import warp as wp
 from .common import BIG_DT, CurveTable
 from .materials import (
     LAW_PIECEWISE_LINEAR_PLASTICITY,
+    LAW_RIGID,
     P_E,
     P_ETAN,
     P_FAIL,
@@ -107,6 +108,9 @@ def beam_forces(
     part = bm_part[e]
     m = part_mat[part]
     law = mats.law[m]
+    if law == LAW_RIGID:  # rigid part: no element forces, no time step limit
+        elem_dt[dt_offset + e] = BIG_DT
+        return
     E = mats.params[m, P_E]
     G = shear_modulus(E, mats.params[m, P_NU])
     rho = mats.params[m, P_RHO]

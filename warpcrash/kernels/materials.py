@@ -14,6 +14,7 @@ wp.set_module_options({"enable_backward": False})
 LAW_ELASTIC = wp.constant(1)
 LAW_PIECEWISE_LINEAR_PLASTICITY = wp.constant(24)
 LAW_CRUSHABLE_FOAM = wp.constant(63)
+LAW_RIGID = wp.constant(20)  # *MAT_RIGID: elements carry no stress, their nodes move with the body
 
 # columns of Model.mat_params
 P_RHO = wp.constant(0)  # density [kg/mm^3]

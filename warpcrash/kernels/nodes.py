@@ -29,6 +29,11 @@ def node_update(
     load_curve: wp.array2d(dtype=int),
     load_scale: wp.array2d(dtype=float),
     inertia: wp.array(dtype=float),
+    rb_node_body: wp.array(dtype=int),
+    rb_offset: wp.array(dtype=wp.vec3d),
+    rb_com: wp.array(dtype=wp.vec3d),
+    rb_quat: wp.array(dtype=wp.quatd),
+    rb_omega: wp.array(dtype=wp.vec3d),
     curves: CurveTable,
     dt: wp.array(dtype=float),
     time: wp.array(dtype=wp.float64),
@@ -55,11 +60,32 @@ def node_update(
     nw = wall_force.shape[0]
     for w in range(nw):
         wall_force[w, i] = wp.vec3()
-    if m <= 0.0:
-        return
     h0 = dt[0]
     h1 = dt[1]
     ha = 0.5 * (h0 + h1)
+    if rb_node_body.shape[0] == mass.shape[0]:
+        bi = rb_node_body[i]
+        if bi >= 0:
+            # rigid-body node: placed by its body at t^{n+1} (kernels.rigid_body)
+            xo = x[i]
+            vo_r = v[i]
+            x_new = rb_com[bi] + wp.quat_rotate(rb_quat[bi], rb_offset[i])
+            vr = vo_r
+            if h1 > 0.0:
+                vr = (x_new - xo) / wp.float64(h1)
+            if f_contact.shape[0] == mass.shape[0]:
+                fcd = wp.vec3d(f_contact[i])
+                contact_work[i] = contact_work[i] + contact_pending[i] + wp.dot(fcd, vo_r * wp.float64(0.5 * h0))
+                contact_pending[i] = wp.dot(fcd, vr * wp.float64(0.5 * h1))
+            if inertia.shape[0] == mass.shape[0]:
+                omega[i] = wp.vec3(rb_omega[bi])
+            if ha > 0.0:
+                a[i] = wp.vec3(vr - vo_r) * (1.0 / ha)
+            v[i] = vr
+            x[i] = x_new
+            return
+    if m <= 0.0:
+        return
     t_new = time[0]
     t_n = float(t_new) - h1
     t_half = float(t_new) - 0.5 * h1

@@ -11,7 +11,7 @@ without hourglass control.
 import warp as wp
 
 from .common import BIG_DT, CurveTable, vec6, voigt_double_dot
-from .materials import P_E, P_NU, P_RHO, MaterialTable, material_stress_update, shear_modulus
+from .materials import LAW_RIGID, P_E, P_NU, P_RHO, MaterialTable, material_stress_update, shear_modulus
 
 wp.set_module_options({"enable_backward": False})
 
@@ -127,6 +127,9 @@ def shell_bt_forces(
     part = sh_part[e]
     m = part_mat[part]
     law = mats.law[m]
+    if law == LAW_RIGID:  # rigid part: no element forces, no time step limit
+        elem_dt[dt_offset + e] = BIG_DT
+        return
     rho = mats.params[m, P_RHO]
     E = mats.params[m, P_E]
     nu = mats.params[m, P_NU]

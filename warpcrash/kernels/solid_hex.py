@@ -11,6 +11,7 @@ from .common import BIG_DT, CurveTable, mat34, mat83, vec6, vec8, voigt_double_d
 from .materials import (
     MaterialTable,
     LAW_CRUSHABLE_FOAM,
+    LAW_RIGID,
     P_DAMP,
     P_E,
     P_NU,
@@ -188,6 +189,9 @@ def hex_internal_forces(
     part = hex_part[e]
     m = part_mat[part]
     law = mats.law[m]
+    if law == LAW_RIGID:  # rigid part: no element forces, no time step limit
+        elem_dt[dt_offset + e] = BIG_DT
+        return
     rho = mats.params[m, P_RHO] * hex_rho_scale[e]  # mass scaling raises the density
     E = mats.params[m, P_E]
     nu = mats.params[m, P_NU]

@@ -1,0 +1,231 @@
+"""Rigid bodies (*MAT_RIGID, merging, nodal rigid bodies, extra nodes) and penalty joints against
+closed-form mechanics."""
+import numpy as np
+import pytest
+
+import warpcrash as wc
+from helpers import run_sampled
+from warpcrash.io.results import energy_snapshot, read_csv
+from warpcrash.mesh import add_hex_block
+
+G = 9.81e-3
+
+
+def rigid_box(b, pid, mid, n, size, origin, first_node=1, first_elem=1, ro=7.85e-6, **con):
+    b.add_material_rigid(mid, ro, **con)
+    b.add_section_solid(mid)
+    b.add_part(pid, mid, mid)
+    return add_hex_block(b, pid, *n, size, origin=origin, first_node=first_node, first_element=first_elem)
+
+
+def euler_rk4(I, w, t_end, h):
+    """Reference: torque-free Euler equations in the principal frame, RK4."""
+    I1, I2, I3 = I
+
+    def f(w):
+        return np.array([(I2 - I3) * w[1] * w[2] / I1, (I3 - I1) * w[2] * w[0] / I2, (I1 - I2) * w[0] * w[1] / I3])
+
+    out = [w.copy()]
+    for _ in range(int(round(t_end / h))):
+        k1 = f(w)
+        k2 = f(w + 0.5 * h * k1)
+        k3 = f(w + 0.5 * h * k2)
+        k4 = f(w + h * k3)
+        w = w + h * (k1 + 2 * k2 + 2 * k3 + k4) / 6
+        out.append(w.copy())
+    return np.asarray(out)
+
+
+def body_frame(q, v):
+    """v (world) in the frame of the orientation q = (x, y, z, w): R(q)^T v."""
+    x, y, z, w = q
+    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                  [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                  [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    return R.T @ v
+
+
+def test_box_mass_and_inertia_from_elements():
+    """A 40 x 20 x 10 mm rigid box: mass rho V and inertia M/12 (b^2 + c^2) etc. (1e-9: the 2x2x2
+    Gauss points integrate a box exactly); an extra node with a point mass joins the body's mass,
+    centre and inertia (parallel axes)."""
+    b = wc.ModelBuilder()
+    rigid_box(b, 1, 1, (4, 2, 1), (40.0, 20.0, 10.0), (-20.0, -10.0, -5.0))
+    b.add_node(500, 100.0, 0.0, 0.0)
+    b.add_mass(500, 500, 0.01)
+    b.add_extra_nodes(1, [500])
+    b.controls.dt_max = 1e-3
+    m = b.finalize("cpu")
+    r = m.rigid
+    M = 7.85e-6 * 8000.0
+    assert r.count == 1 and abs(r.mass[0] / (M + 0.01) - 1.0) < 1e-9
+    c = 0.01 * 100.0 / (M + 0.01)
+    assert np.allclose(r.com[0], [c, 0.0, 0.0], atol=1e-9)
+    I_box = M / 12.0 * np.array([20**2 + 10**2, 40**2 + 10**2, 40**2 + 20**2])
+    I_exp = I_box + np.array([0.0, 1.0, 1.0]) * (M * c**2 + 0.01 * (100.0 - c) ** 2)
+    assert np.allclose(np.diag(r.inertia[0]), I_exp, rtol=1e-9)
+
+
+def test_spin_about_intermediate_axis_flips(device):
+    """Dzhanibekov effect: a free rigid box spun about its intermediate axis (1 rad/ms, 1% about the minor axis)
+    flips over and back; the flip times match the Euler equations integrated independently (1%),
+    angular momentum stays within 0.1% and kinetic energy within 0.5% over 10 flip periods."""
+    b = wc.ModelBuilder()
+    nids, xyz, _ = rigid_box(b, 1, 1, (4, 2, 1), (40.0, 20.0, 10.0), (-20.0, -10.0, -5.0))
+    w0 = np.array([0.01, 1.0, 0.0])
+    b.set_initial_velocity(list(nids), (0.0, 0.0, 0.0), omega=tuple(w0), center=(0.0, 0.0, 0.0))
+    b.controls.dt_max = 0.004
+    m = b.finalize(device)
+    M = 7.85e-6 * 8000.0
+    I = M / 12.0 * np.array([20**2 + 10**2, 40**2 + 10**2, 40**2 + 20**2])
+    ref = euler_rk4(I, w0, 1.0, 1e-3)  # one flip period first, to size the run
+    flips = np.nonzero(np.diff(np.sign(ref[:, 1])))[0]
+    assert len(flips) == 0  # the first flip comes later
+    ref = euler_rk4(I, w0, 80.0, 2e-3)
+    t_ref = np.arange(len(ref)) * 2e-3
+    cross = t_ref[np.nonzero(np.diff(np.sign(ref[:, 1])))[0]]
+    period = 2.0 * np.mean(np.diff(cross))
+    t_end = 10.0 * period
+    ref = euler_rk4(I, w0, t_end, 2e-3)
+    t_ref = np.arange(len(ref)) * 2e-3
+    cross = t_ref[np.nonzero(np.diff(np.sign(ref[:, 1])))[0]]
+    hist = []
+    s0 = m.state()
+    L0 = s0.rb_L.numpy()[0].copy()
+    E0 = 0.5 * float(L0 @ np.linalg.solve(np.diag(I), L0))
+    run_sampled(m, t_end, every=25, sample=lambda s, t: hist.append((t, *body_frame(s.rb_quat.numpy()[0], s.rb_omega.numpy()[0]),
+                                                                      *s.rb_L.numpy()[0], float(s.rb_ke.numpy()[0]))))
+    h = np.asarray(hist)
+    wy = h[:, 2]  # omega about the body's own y axis flips
+    sim_cross = h[np.nonzero(np.diff(np.sign(wy)))[0], 0]
+    ref_cross = cross[cross < t_end]
+    n = min(len(sim_cross), len(ref_cross))
+    assert n >= 19 and abs(len(sim_cross) - len(ref_cross)) <= 1
+    assert np.all(np.abs(sim_cross[:n] - ref_cross[:n]) < 0.01 * period)
+    L = h[:, 4:7]
+    assert np.abs(L - L0).max() < 1e-3 * np.linalg.norm(L0)
+    assert np.abs(h[:, 7] / E0 - 1.0).max() < 5e-3
+
+
+def test_merged_rigid_parts_fly_as_one_body(device):
+    """Two rigid parts merged with *CONSTRAINED_RIGID_BODIES and a nodal rigid body fly freely:
+    distances between their nodes stay constant (1e-6 mm), the centre moves at the initial
+    velocity (1e-9), total energy is constant (1e-6)."""
+    b = wc.ModelBuilder()
+    n1, x1, _ = rigid_box(b, 1, 1, (2, 1, 1), (20.0, 10.0, 10.0), (0.0, 0.0, 0.0))
+    n2, x2, _ = rigid_box(b, 2, 2, (1, 1, 1), (10.0, 10.0, 10.0), (20.0, 0.0, 0.0), first_node=100, first_elem=100)
+    # part 2 shares no node with part 1: the merge makes them one body
+    b.merge_rigid_bodies(1, 2)
+    b.add_node(900, 0.0, 50.0, 0.0)
+    b.add_node(901, 10.0, 50.0, 0.0)
+    b.add_mass(900, 900, 0.01)
+    b.add_mass(901, 901, 0.02)
+    b.add_nodal_rigid_body(7, [900, 901])
+    allv = list(n1) + list(n2) + [900, 901]
+    b.set_initial_velocity(allv, (1.0, 0.5, 0.0), omega=(0.0, 0.0, 0.3), center=(15.0, 5.0, 5.0))
+    b.controls.dt_max = 0.005
+    m = b.finalize(device)
+    assert m.rigid.count == 2
+    assert m.rigid.labels == ["part 1+2", "*CONSTRAINED_NODAL_RIGID_BODY 7"]
+    idx = np.nonzero(np.isin(m.node_ids, list(n1) + list(n2)))[0]
+    d0 = np.linalg.norm(m.x0.numpy()[idx[:, None]] - m.x0.numpy()[idx[None]], axis=2)
+    solver, s = run_sampled(m, 10.0, every=200)
+    x = s.x.numpy()
+    d1 = np.linalg.norm(x[idx[:, None]] - x[idx[None]], axis=2)
+    assert np.abs(d1 - d0).max() < 1e-6
+    c0 = m.rigid.com[0]
+    t = float(s.time.numpy()[0])
+    assert np.allclose(s.rb_com.numpy()[0], c0 + t * m.rigid.v0[0], atol=1e-9 * 100)
+    assert np.allclose(m.rigid.v0[0], [1.0 - 0.3 * (m.rigid.com[0][1] - 5.0), 0.5 + 0.3 * (m.rigid.com[0][0] - 15.0), 0.0])
+    e0 = energy_snapshot(m, m.state()).total
+    assert abs(energy_snapshot(m, s).total / e0 - 1.0) < 1e-6
+
+
+def test_block_rebounds_from_fixed_rigid_plate(device, tmp_path):
+    """A rigid shell plate held by *MAT_RIGID CON1 = CON2 = 7 (the LS-DYNA way to fix a barrier)
+    stops and returns an elastic block through nodes-to-surface contact as the SPC-fixed plate
+    does: rebound speed within 3% of the impact speed, energy ratio within 2%, plate unmoved."""
+    from test_contact import plate
+
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+    b.add_section_solid(10)
+    b.add_hourglass(1, 4, 0.05)
+    b.add_part(1, 10, 1, hgid=1)
+    nids, xyz, grid = add_hex_block(b, 1, 4, 4, 4, (10.0, 10.0, 10.0), origin=(5.0, 5.0, 1.0))
+    b.add_material_rigid(2, 7.85e-6, cmo=1, con1=7, con2=7)
+    b.materials.pop(1)  # plate() adds its part with material 1: re-add both
+    b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+    pids = plate(b, 2, 8, 20.0, 0.0, 1000, 5000)
+    b.parts[2].mid = 2
+    b.set_initial_velocity(list(nids), (0.0, 0.0, -1.0))
+    b.add_contact(7, "nodes_to_surface", slave_nodes=list(nids), master_parts=[2])
+    b.controls.bulk_q1 = b.controls.bulk_q2 = 0.0
+    b.controls.end_time = 3.0
+    model = b.finalize(device)
+    blk = np.nonzero(np.isin(model.node_ids, nids))[0]
+    res = wc.simulate(model, str(tmp_path))
+    mm = model.node_mass_host[blk]
+    vz = (res.state.v.numpy()[blk, 2] * mm).sum() / mm.sum()
+    assert abs(vz - 1.0) < 0.03
+    names, g = read_csv(str(tmp_path / "glstat.csv"))
+    assert np.all(np.abs(g[:, names.index("energy_ratio")] - 1.0) < 0.02)
+    pl = np.nonzero(np.isin(model.node_ids, pids.ravel()))[0]
+    assert np.abs(res.state.x.numpy()[pl] - model.x0.numpy()[pl]).max() == 0.0
+
+
+def test_rigid_part_input_errors():
+    b = wc.ModelBuilder()
+    rigid_box(b, 1, 1, (1, 1, 1), (1.0, 1.0, 1.0), (0.0, 0.0, 0.0))
+    b.add_spc([1])
+    with pytest.raises(wc.InputError, match=r"\*BOUNDARY_SPC: node 1 belongs to rigid body 'part 1'.*CON1/CON2"):
+        b.finalize("cpu")
+    with pytest.raises(wc.InputError, match=r"\*MAT_RIGID 3: CON1 = 9"):
+        b.add_material_rigid(3, 1e-6, cmo=1, con1=9)
+
+
+def pendulum(theta0_deg, d=100.0, joint="revolute"):
+    """A rigid bar 10 x 10 x 20 hanging below a pivot at the origin (centre at depth d), on a
+    revolute joint (axis y) to a fixed rigid block; extra nodes carry the joint nodes."""
+    b = wc.ModelBuilder()
+    th = np.radians(theta0_deg)
+    n1, x1, _ = rigid_box(b, 1, 1, (1, 1, 2), (10.0, 10.0, 20.0), (-5.0, -5.0, -d - 10.0))
+    n2, x2, _ = rigid_box(b, 2, 2, (1, 1, 1), (10.0, 10.0, 10.0), (-5.0, -5.0, 20.0), first_node=100, first_elem=100,
+                         cmo=1, con1=7, con2=7)
+    # joint nodes: 200/201 at the pivot, 202/203 10 mm along the axis
+    for nid, y in ((200, 0.0), (201, 0.0), (202, 10.0), (203, 10.0)):
+        b.add_node(nid, 0.0, y, 0.0)
+    b.add_extra_nodes(1, [200, 202])
+    b.add_extra_nodes(2, [201, 203])
+    if joint == "revolute":
+        b.add_joint(1, "revolute", [200, 201, 202, 203])
+    else:
+        b.add_joint(1, "spherical", [200, 201])
+    # tilt the bar by theta0 about the y axis through the pivot
+    X = b._node_xyz[0]
+    c, s = np.cos(th), np.sin(th)
+    b._node_xyz[0] = np.stack([c * X[:, 0] + s * X[:, 2], X[:, 1], -s * X[:, 0] + c * X[:, 2]], 1)
+    b.set_gravity(0.0, 0.0, -G)
+    b.controls.dt_max = 0.02  # the penalty joint's stretch goes with dt^2 (0.1 m* / dt^2 springs)
+    return b
+
+
+def test_pendulum_on_revolute_joint_period(device):
+    """Compound pendulum, 5 deg: T = 2 pi sqrt(I_pivot / (M g d)) (1 + theta0^2 / 16) within 1%;
+    the swing stays in the x-z plane (revolute axis y; the penalty joint lets it stray 1e-3 d)."""
+    d = 25.0
+    b = pendulum(5.0, d)
+    m = b.finalize(device)
+    M = m.rigid.mass[0]
+    I_c = m.rigid.inertia[0][1, 1]
+    dc = np.linalg.norm(m.rigid.com[0])
+    T = 2 * np.pi * np.sqrt((I_c + M * dc**2) / (M * G * dc)) * (1 + np.radians(5.0) ** 2 / 16)
+    hist = []
+    run_sampled(m, 2.2 * T, every=20, sample=lambda s, t: hist.append((t, *s.rb_com.numpy()[0])))
+    h = np.asarray(hist)
+    x = h[:, 1]
+    up = np.nonzero((x[:-1] < 0) & (x[1:] >= 0))[0]
+    tc = h[up, 0] - x[up] * (h[up + 1, 0] - h[up, 0]) / (x[up + 1] - x[up])
+    assert len(tc) >= 2
+    assert abs(np.diff(tc).mean() / T - 1.0) < 0.01
+    assert np.abs(h[:, 2]).max() < 1e-3 * d

@@ -1,0 +1,115 @@
+"""Penalty constraints between nodes: joints (LS-DYNA *CONSTRAINED_JOINT_SPHERICAL, _REVOLUTE,
+_TRANSLATIONAL), spotwelds with force failure (*CONSTRAINED_SPOTWELD) and joint stiffness
+torques between rigid bodies (*CONSTRAINED_JOINT_STIFFNESS_GENERALIZED, about one axis).
+
+A joint is a set of node pairs held together by stiff springs k = s m* / dt^2 (m* the pair's
+effective mass at the joint, s = 0.1 x RPS, LS-DYNA's penalty form): a spherical joint one
+pair, a revolute joint two pairs along its axis, a translational joint three pairs free along
+the axis. A spotweld is one pair with s = 0.1 that fails once (|f_n| / S_n)^N + (|f_s| / S_s)^M
+>= 1 (or at time TF) and carries no force after.
+"""
+import warp as wp
+
+wp.set_module_options({"enable_backward": False})
+
+
+@wp.func
+def pair_gap(x: wp.array(dtype=wp.vec3d), n1: int, n2: int, axis_a: int, axis_b: int):
+    # separation of a node pair, less its component along the axis axis_a -> axis_b if given
+    d = wp.vec3(x[n2] - x[n1])
+    if axis_a >= 0:
+        e = wp.vec3(x[axis_b] - x[axis_a])
+        le = wp.length(e)
+        if le > 0.0:
+            e = e / le
+            d = d - wp.dot(d, e) * e
+    return d
+
+
+@wp.kernel
+def joint_pair_forces(pairs: wp.array2d(dtype=int), axis: wp.array2d(dtype=int), scale: wp.array(dtype=float),
+                      meff: wp.array(dtype=float), x: wp.array(dtype=wp.vec3d), dt: wp.array(dtype=float),
+                      f: wp.array(dtype=wp.vec3), force: wp.array(dtype=wp.vec3)):
+    """Penalty force k d on the first node of each joint pair (and -k d on the second)."""
+    j = wp.tid()
+    h = dt[1]
+    force[j] = wp.vec3()
+    if h <= 0.0:
+        return
+    n1 = pairs[j, 0]
+    n2 = pairs[j, 1]
+    d = pair_gap(x, n1, n2, axis[j, 0], axis[j, 1])
+    F = (scale[j] * meff[j] / (h * h)) * d
+    wp.atomic_add(f, n1, F)
+    wp.atomic_sub(f, n2, F)
+    force[j] = F
+
+
+@wp.kernel
+def spotweld_forces(pairs: wp.array2d(dtype=int), normal0: wp.array(dtype=wp.vec3), meff: wp.array(dtype=float),
+                    strength: wp.array(dtype=wp.vec4), x: wp.array(dtype=wp.vec3d), dt: wp.array(dtype=float),
+                    time: wp.array(dtype=wp.float64), f: wp.array(dtype=wp.vec3),
+                    failed: wp.array(dtype=int), fail_time: wp.array(dtype=wp.float64),
+                    fn_out: wp.array(dtype=float), fs_out: wp.array(dtype=float)):
+    """Intact welds: penalty link; failure by (|f_n|/S_n)^N + (|f_s|/S_s)^M >= 1 or t >= TF
+    (strength = S_n, S_s, N, M; TF in fail_time until failure)."""
+    j = wp.tid()
+    fn_out[j] = 0.0
+    fs_out[j] = 0.0
+    if failed[j] != 0:
+        return
+    h = dt[1]
+    if h <= 0.0:
+        return
+    n1 = pairs[j, 0]
+    n2 = pairs[j, 1]
+    d = wp.vec3(x[n2] - x[n1])
+    F = (0.1 * meff[j] / (h * h)) * d
+    nrm = normal0[j]  # weld axis (host: the nodes' line, or the shells' normal if they coincide)
+    s = strength[j]
+    fn = wp.dot(F, nrm)
+    fs = wp.length(F - fn * nrm)
+    fn_out[j] = fn
+    fs_out[j] = fs
+    crit = float(0.0)
+    if s[0] > 0.0:
+        crit += wp.pow(wp.abs(fn) / s[0], s[2])
+    if s[1] > 0.0:
+        crit += wp.pow(fs / s[1], s[3])
+    t = time[0]
+    if crit >= 1.0 or t >= fail_time[j]:
+        failed[j] = 1
+        fail_time[j] = t
+        return
+    wp.atomic_add(f, n1, F)
+    wp.atomic_sub(f, n2, F)
+
+
+@wp.kernel
+def joint_stiffness_torques(bodies: wp.array2d(dtype=int), axis: wp.array(dtype=wp.vec3d), coef: wp.array(dtype=wp.vec4),
+                            quat: wp.array(dtype=wp.quatd), omega: wp.array(dtype=wp.vec3d),
+                            extra_t: wp.array(dtype=wp.vec3d), angle: wp.array(dtype=float)):
+    """Rotational spring, damper and stop about a joint axis (fixed in body A) between rigid
+    bodies A and B: T = -(k theta + c theta') - k_stop (|theta| - theta_stop) sign(theta) beyond
+    the stop (coef = k, c, theta_stop, k_stop); +T on B, -T on A."""
+    j = wp.tid()
+    a = bodies[j, 0]
+    b = bodies[j, 1]
+    qa = quat[a]
+    ax = wp.quat_rotate(qa, axis[j])  # world axis
+    # relative rotation of B with respect to A (both identity at t = 0), its angle about the axis
+    qr = wp.quat_inverse(qa) * quat[b]
+    vr = wp.vec3d(qr[0], qr[1], qr[2])
+    th = wp.float64(2.0) * wp.atan2(wp.dot(vr, axis[j]), qr[3])
+    rate = wp.dot(omega[b] - omega[a], ax)
+    c = coef[j]
+    T = -(wp.float64(c[0]) * th + wp.float64(c[1]) * rate)
+    over = wp.abs(th) - wp.float64(c[2])
+    if c[2] > 0.0 and over > wp.float64(0.0):
+        sg = wp.float64(1.0)
+        if th < wp.float64(0.0):
+            sg = wp.float64(-1.0)
+        T = T - wp.float64(c[3]) * over * sg
+    wp.atomic_add(extra_t, b, ax * T)
+    wp.atomic_sub(extra_t, a, ax * T)
+    angle[j] = float(th)

@@ -1,0 +1,139 @@
+"""Rigid bodies (LS-DYNA *MAT_RIGID parts, merged by *CONSTRAINED_RIGID_BODIES, and
+*CONSTRAINED_NODAL_RIGID_BODY / *CONSTRAINED_EXTRA_NODES): 6-DOF motion of the centre of mass
+and the orientation.
+
+Per cycle, after the forces and the time step:
+    rigid_body_gather : per chunk of a body's nodes, F = sum f_i, T = sum (x_i - c) x f_i + m_i
+    rigid_body_update : per body, v_c^{n+1/2} = v_c + dt_avg (F + M g) / M; angular momentum
+                        L^{n+1/2} = L + dt_avg T (exactly conserved without torque); orientation
+                        q^{n+1} = exp(dt omega) q^n with omega from L at the mid-step attitude
+                        (implicit midpoint, fixed-point iterations: Simo & Wong 1991 style);
+                        constraints CON1 / CON2 zero global velocity components (their
+                        reactions count as external work); c^{n+1} = c + dt v_c.
+The node update then places every node of a body at c^{n+1} + R^{n+1} r_i (no drift) with
+v_i = (x^{n+1} - x^n) / dt.
+"""
+import warp as wp
+
+from .common import CurveTable, curve_value
+
+wp.set_module_options({"enable_backward": False})
+
+
+@wp.struct
+class RigidBodyTable:
+    """Bodies b: mass [kg], body-frame inertia about the centre and its inverse [kg mm^2],
+    constraint bits (0-2 translation x y z, 3-5 rotation x y z, global axes); gather chunks
+    k: body chunk_body[k], nodes chunk_nodes[chunk_start[k] : + chunk_count[k]]."""
+
+    mass: wp.array(dtype=wp.float64)
+    inertia: wp.array(dtype=wp.mat33d)
+    inertia_inv: wp.array(dtype=wp.mat33d)
+    con: wp.array(dtype=int)
+    chunk_body: wp.array(dtype=int)
+    chunk_start: wp.array(dtype=int)
+    chunk_count: wp.array(dtype=int)
+    chunk_nodes: wp.array(dtype=int)
+    body_chunk_start: wp.array(dtype=int)
+    body_chunk_count: wp.array(dtype=int)
+
+
+@wp.func
+def quat_exp(w: wp.vec3d, h: wp.float64):
+    # rotation by the angle |w| h about w (exponential map), float64
+    ang = wp.length(w) * h
+    if ang < wp.float64(1.0e-14):
+        return wp.quatd(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0), wp.float64(1.0))
+    axis = w / wp.length(w)
+    sh = wp.sin(wp.float64(0.5) * ang)
+    return wp.quatd(axis[0] * sh, axis[1] * sh, axis[2] * sh, wp.cos(wp.float64(0.5) * ang))
+
+
+@wp.func
+def body_omega(q: wp.quatd, inertia_inv: wp.mat33d, L: wp.vec3d):
+    # omega = R I^-1 R^T L (world frame)
+    return wp.quat_rotate(q, inertia_inv * wp.quat_rotate_inv(q, L))
+
+
+@wp.kernel
+def rigid_body_gather(rb: RigidBodyTable, f: wp.array(dtype=wp.vec3), moment: wp.array(dtype=wp.vec3),
+                      x: wp.array(dtype=wp.vec3d), com: wp.array(dtype=wp.vec3d),
+                      partial_f: wp.array(dtype=wp.vec3d), partial_t: wp.array(dtype=wp.vec3d)):
+    """Force and torque about the centre from one chunk of a body's nodes."""
+    k = wp.tid()
+    b = rb.chunk_body[k]
+    c = com[b]
+    F = wp.vec3d()
+    T = wp.vec3d()
+    has_rot = moment.shape[0] == f.shape[0]
+    for j in range(rb.chunk_count[k]):
+        i = rb.chunk_nodes[rb.chunk_start[k] + j]
+        fi = wp.vec3d(f[i])
+        F += fi
+        T += wp.cross(x[i] - c, fi)
+        if has_rot:
+            T += wp.vec3d(moment[i])
+    partial_f[k] = F
+    partial_t[k] = T
+
+
+@wp.kernel
+def rigid_body_update(rb: RigidBodyTable, partial_f: wp.array(dtype=wp.vec3d), partial_t: wp.array(dtype=wp.vec3d),
+                      extra_t: wp.array(dtype=wp.vec3d), gravity: wp.vec3, gravity_curve: int, curves: CurveTable,
+                      dt: wp.array(dtype=float), time: wp.array(dtype=wp.float64),
+                      com: wp.array(dtype=wp.vec3d), vel: wp.array(dtype=wp.vec3d), quat: wp.array(dtype=wp.quatd),
+                      ang_mom: wp.array(dtype=wp.vec3d), omega: wp.array(dtype=wp.vec3d),
+                      ext_work: wp.array(dtype=wp.float64), ext_pending: wp.array(dtype=wp.float64),
+                      ke: wp.array(dtype=wp.float64)):
+    """One body: translation, angular momentum, orientation (see module docstring)."""
+    b = wp.tid()
+    M = rb.mass[b]
+    h0 = wp.float64(dt[0])
+    h1 = wp.float64(dt[1])
+    ha = wp.float64(0.5) * (h0 + h1)
+    F = wp.vec3d()
+    T = extra_t[b]
+    for j in range(rb.body_chunk_count[b]):
+        k = rb.body_chunk_start[b] + j
+        F += partial_f[k]
+        T += partial_t[k]
+    g = gravity
+    if gravity_curve >= 0:
+        g = gravity * curve_value(curves, gravity_curve, float(time[0] - h1))
+    fg = wp.vec3d(g) * M
+    con = rb.con[b]
+    vo = vel[b]
+    vn = vo + (F + fg) * (ha / M)
+    v_free = vn
+    for a in range(3):
+        if (con >> a) & 1 != 0:
+            vn[a] = wp.float64(0.0)
+    # external work (trapezoidal): gravity and the translational constraint reaction
+    fx = fg
+    if ha > wp.float64(0.0):
+        fx = fx + (vn - v_free) * (M / ha)
+    ext_work[b] = ext_work[b] + ext_pending[b] + wp.dot(fx, vo) * (wp.float64(0.5) * h0)
+    ext_pending[b] = wp.dot(fx, vn) * (wp.float64(0.5) * h1)
+    # rotation: L^{n+1/2}, omega at the mid-step attitude, q^{n+1}
+    q = quat[b]
+    wo = omega[b]
+    Lo = ang_mom[b]
+    L = Lo + T * ha
+    Iinv = rb.inertia_inv[b]
+    w = body_omega(q, Iinv, L)
+    for it in range(4):
+        qm = wp.normalize(quat_exp(w, wp.float64(0.5) * h1) * q)
+        w = body_omega(qm, Iinv, L)
+    if (con >> 3) & 7 != 0:
+        # rotation constraints: zero the fixed global components; L follows (the reaction torque)
+        for a in range(3):
+            if (con >> (3 + a)) & 1 != 0:
+                w[a] = wp.float64(0.0)
+        qm = wp.normalize(quat_exp(w, wp.float64(0.5) * h1) * q)
+        L = wp.quat_rotate(qm, rb.inertia[b] * wp.quat_rotate_inv(qm, w))
+    ke[b] = wp.float64(0.5) * (M * wp.dot(vo, vn) + wp.float64(0.5) * (wp.dot(wo, Lo) + wp.dot(w, L)))
+    quat[b] = wp.normalize(quat_exp(w, h1) * q)
+    ang_mom[b] = L
+    omega[b] = w
+    vel[b] = vn
+    com[b] = com[b] + vn * h1
