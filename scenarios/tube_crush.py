@@ -1,5 +1,6 @@
 """Square steel tube (50 x 50 x 1.5 mm, 200 mm, elastic-perfectly plastic) crushed axially by a
-rigid mass (a moving planar rigid wall, 250 kg at 10 m/s) with single surface contact: mean crush
+rigid mass (a *MAT_RIGID plate tied to the top edge, or a moving planar rigid wall; 250 kg at
+10 m/s) with single surface contact: mean crush
 force against Wierzbicki-Abramowicz 9.56 and Abramowicz-Jones 13.06 sigma0 t^(5/3) b^(1/3).
 
 CPU test: tests/test_tube_crush.py (3.3 mm mesh); full 2.5 mm mesh on a GPU:
@@ -17,9 +18,13 @@ SPEED = 10.0  # mm/ms
 MASS = 250.0  # crushing mass [kg]: 12.5 kJ, several times the crush energy of 100 mm
 
 
-def build(h: float = H, length: float = L, end_time: float = 10.0, speed: float = SPEED, mass: float = MASS) -> ModelBuilder:
-    """The tube meshed with square shells of about ``h`` mm, fixed at z = 0, hit at z = ``length``
-    by the wall (wall id 1); a 0.1 mm dent 8 mm below the top (about half a fold) triggers the first fold."""
+def build(h: float = H, length: float = L, end_time: float = 10.0, speed: float = SPEED, mass: float = MASS,
+          impactor: str = "rigid") -> ModelBuilder:
+    """The tube meshed with square shells of about ``h`` mm, fixed at z = 0, crushed from z =
+    ``length`` by ``mass`` at ``speed``: ``impactor`` 'rigid' a *MAT_RIGID plate (part 2, guided
+    along z) with the tube's top edge tied to it (*CONSTRAINED_EXTRA_NODES), 'wall' a moving
+    planar rigid wall (the top edge free against it, friction 1). A 0.1 mm dent 8 mm below the
+    top (about half a fold) triggers the first fold."""
     b = ModelBuilder()
     b.add_material_piecewise_linear_plasticity(1, 7.85e-6, 210.0, 0.3, sigy=SIGMA0, etan=0.0)
     b.add_section_shell(1, T, nip=5)
@@ -55,10 +60,27 @@ def build(h: float = H, length: float = L, end_time: float = 10.0, speed: float 
             conn.append([ids[k, j], ids[k, j2], ids[k + 1, j2], ids[k + 1, j]])
     b.add_shells(np.arange(1, len(conn) + 1), 1, conn)
     b.add_spc(ids[0], True, True, True, True, True, True)
-    # the rigid mass: a planar wall just above the top end, moving down at ``speed``
-    b.add_rigid_wall(1, (0.0, 0.0, length + 0.01), (0.0, 0.0, -1.0), nodes=list(ids.ravel()), friction=1.0,
-                     mass=mass, velocity=speed)
-    b.add_contact(1, "single_surface", parts=[1], friction=0.2)
+    if impactor == "wall":
+        # the rigid mass: a planar wall just above the top end, moving down at ``speed``
+        b.add_rigid_wall(1, (0.0, 0.0, length + 0.01), (0.0, 0.0, -1.0), nodes=list(ids.ravel()), friction=1.0,
+                         mass=mass, velocity=speed)
+        b.add_contact(1, "single_surface", parts=[1], friction=0.2)
+    else:
+        # the rigid mass: a 70 x 70 mm plate on the top end, density giving ``mass``, free along z only
+        side, tp = 70.0, 1.0
+        b.add_material_rigid(2, mass / (tp * side * side), cmo=1, con1=4, con2=7)
+        b.add_section_shell(2, tp, nip=1)
+        b.add_part(2, 2, 2, title="impactor")
+        g = np.linspace(-side / 2, side / 2, 8)
+        X, Y = np.meshgrid(g, g, indexing="ij")
+        pid0 = int(ids.max()) + 1
+        pids = pid0 + np.arange(64).reshape(8, 8)
+        b.add_nodes(pids.ravel(), np.stack([X.ravel(), Y.ravel(), np.full(64, length + 0.5 * (T + tp))], 1))
+        quads = [[pids[i, j], pids[i + 1, j], pids[i + 1, j + 1], pids[i, j + 1]] for i in range(7) for j in range(7)]
+        b.add_shells(np.arange(len(conn) + 1, len(conn) + 1 + len(quads)), 2, quads)
+        b.add_extra_nodes(2, list(ids[-1]))
+        b.set_initial_velocity(list(pids.ravel()) + list(ids[-1]), (0.0, 0.0, -speed))
+        b.add_contact(1, "single_surface", parts=[1, 2], friction=0.2)
     b.controls.end_time = end_time
     b.controls.glstat_dt = 0.1
     return b
@@ -72,18 +94,27 @@ def formulas() -> tuple[float, float]:
 
 
 def crush_history(model, end_time: float, every: int = 25):
-    """Run and sample the wall: (stroke [mm], force on the wall [kN], solver, state)."""
+    """Run and sample the impactor: (stroke [mm], force on it [kN], solver, state). Rigid plate:
+    its travel and the z force of its nodes; wall: its displacement and rwforc force."""
     from warpcrash import ExplicitSolver
 
     solver = ExplicitSolver(model)
     s = model.state()
     stroke, force = [], []
+    rigid = model.rigid_count > 0
+    if rigid:
+        body = np.nonzero(model.rigid.node_body == 0)[0]
+        z0 = float(model.rigid.com[0][2])
     t = 0.0
     while t < end_time:
         solver.advance(s, every)
         t = float(s.time.numpy()[0])
-        stroke.append(-float(s.wall_disp.numpy()[0, 2]))
-        force.append(float(s.wall_force.numpy()[0].sum(axis=0)[2]))
+        if rigid:
+            stroke.append(z0 - float(s.rb_com.numpy()[0, 2]))
+            force.append(float(s.f.numpy()[body, 2].sum()))
+        else:
+            stroke.append(-float(s.wall_disp.numpy()[0, 2]))
+            force.append(float(s.wall_force.numpy()[0].sum(axis=0)[2]))
     return np.asarray(stroke), np.asarray(force), solver, s
 
 

@@ -88,12 +88,14 @@ class ModelBuilder:
         self._bm_conn: list[np.ndarray] = []
         self._bm_orient: list[np.ndarray] = []
         self._loads: list = []
+        self._pressures: list = []  # (shell ids or None, part ids or None, lcid, scale)
         self._d_ids: list[int] = []
         self._d_part: list[int] = []
         self._d_nodes: list[tuple[int, int]] = []
         self._masses: list[tuple[int, int, float]] = []
         self.node_sets: dict[int, np.ndarray] = {}
         self.part_sets: dict[int, np.ndarray] = {}
+        self.shell_sets: dict[int, np.ndarray] = {}
         self._spc: list[tuple[np.ndarray, tuple[bool, bool, bool]]] = []
         self._pv: list[PrescribedVelocity] = []
         self._init_v: list[tuple[np.ndarray | None, np.ndarray, np.ndarray | None, np.ndarray | None]] = []
@@ -391,6 +393,25 @@ class ModelBuilder:
         if dof not in (1, 2, 3, 4, 5, 6):
             raise InputError(f"*LOAD_NODE: DOF {dof} not supported (1-6)")
         self._loads.append((self._nodes_of(nodes, "*LOAD_NODE"), dof, lcid, float(scale)))
+
+    def add_shell_pressure(self, shells=None, parts=None, lcid: int | None = None, scale: float = 1.0) -> None:
+        """*LOAD_SHELL_SET: pressure scale * curve(t) [GPa] (constant without a curve) on the shells
+        (element ids, or {'set': sid} of *SET_SHELL_LIST) or on every shell of ``parts``; positive
+        pushes against the shell normal (n1..n4 right-hand rule), as in LS-DYNA."""
+        if shells is None and not parts:
+            raise InputError("*LOAD_SHELL_SET: needs shells or parts")
+        if isinstance(shells, dict):
+            sid = shells["set"]
+            if sid not in self.shell_sets:
+                raise InputError(f"*LOAD_SHELL_SET: shell set {sid} is not defined (*SET_SHELL_LIST)")
+            shells = self.shell_sets[sid]
+        self._pressures.append((None if shells is None else np.asarray(shells, np.int64).reshape(-1),
+                                None if parts is None else [int(p) for p in parts], lcid, float(scale)))
+
+    def add_shell_set(self, sid: int, eids) -> int:
+        """*SET_SHELL_LIST."""
+        self.shell_sets[sid] = np.asarray(eids, dtype=np.int64).reshape(-1)
+        return sid
 
     def add_discrete(self, eid: int, pid: int, n1: int, n2: int) -> None:
         """*ELEMENT_DISCRETE between nodes n1 and n2."""
@@ -1005,6 +1026,22 @@ class ModelBuilder:
             if len(bad):
                 raise InputError(f"node {int(node_ids[bad[0]])} of rigid body '{rbs.labels[rbs.node_body[bad[0]]]}': "
                                  "prescribed motion and nodal loads on rigid-body nodes are not supported yet")
+        # shell pressure loads
+        pr_sh, pr_curve, pr_scale = [], [], []
+        for shells, parts, lcid, scale in self._pressures:
+            if shells is not None:
+                order = np.argsort(sh_ids)
+                pos = np.searchsorted(sh_ids[order], shells).clip(0, max(nsh - 1, 0))
+                bad = sh_ids[order][pos] != shells if nsh else np.ones(len(shells), bool)
+                if np.any(bad):
+                    raise InputError(f"*LOAD_SHELL_SET: shell {int(shells[np.argmax(bad)])} is not defined")
+                sel = order[pos]
+            else:
+                sel = np.nonzero(np.isin(sh_part, [part_idx(p, "*LOAD_SHELL_SET") for p in parts]))[0]
+            pr_sh.append(sel)
+            pr_curve.append(np.full(len(sel), curve_idx(lcid, "*LOAD_SHELL_SET")))
+            pr_scale.append(np.full(len(sel), scale))
+        pr_sh = np.concatenate(pr_sh).astype(np.int32) if pr_sh else np.zeros(0, np.int32)
         from . import constraints as constraints_mod
 
         cons = constraints_mod.build(self, xyz, node_mass, bc_mask, rbs, node_index, part_index, sh_nodes)
@@ -1101,6 +1138,9 @@ class ModelBuilder:
             contacts=contacts,
             rigid=rbs,
             constraints=cons,
+            pr_shells=wp.array(pr_sh, dtype=int, device=d),
+            pr_curve=wp.array(np.concatenate(pr_curve).astype(np.int32) if pr_curve else np.zeros(0, np.int32), dtype=int, device=d),
+            pr_scale=wp.array(np.concatenate(pr_scale).astype(np.float32) if pr_scale else np.zeros(0, np.float32), dtype=float, device=d),
             node_mass_host=node_mass,
             added_mass_per_part=added_per_part,
             node_part_share=node_part_share,

@@ -61,7 +61,7 @@ def build(b, xyz, node_mass, bc_mask, rbs, node_index, part_index, sh_nodes) -> 
     pairs = np.asarray(pairs, np.int64).reshape(-1, 2)
     jm = pair_mass(me[pairs[:, 0]], me[pairs[:, 1]]) if len(pairs) else np.zeros(0)
     # spotwelds
-    wp_, wn, ws, wt, wid = [], [], [], [], []
+    wp_, wn, ws, wt, wid, wo = [], [], [], [], [], []
     shell_normal = None
     for w in b.spotwelds:
         key = f"*CONSTRAINED_SPOTWELD {w['wid']}"
@@ -77,6 +77,7 @@ def build(b, xyz, node_mass, bc_mask, rbs, node_index, part_index, sh_nodes) -> 
                 raise InputError(f"{key}: coincident nodes and no shell at node {w['n1']} to give the weld axis")
         wp_.append((i1, i2))
         wn.append(n)
+        wo.append(d)
         ws.append((w["sn"], w["ss"], w["n"], w["m"]))
         wt.append(w["tf"])
         wid.append(w["wid"])
@@ -104,7 +105,7 @@ def build(b, xyz, node_mass, bc_mask, rbs, node_index, part_index, sh_nodes) -> 
         sid.append(js["sid"])
     return dict(joint_pairs=pairs, joint_axis=np.asarray(axis, np.int64).reshape(-1, 2), joint_scale=np.asarray(scale),
                 joint_meff=np.minimum(jm, INF), joint_pair_id=np.asarray(jpair_id, np.int64),
-                weld_pairs=wpairs, weld_normal=np.asarray(wn).reshape(-1, 3), weld_strength=np.asarray(ws).reshape(-1, 4),
+                weld_pairs=wpairs, weld_normal=np.asarray(wn).reshape(-1, 3), weld_offset=np.asarray(wo).reshape(-1, 3), weld_strength=np.asarray(ws).reshape(-1, 4),
                 weld_tf=np.asarray(wt), weld_meff=wm, weld_ids=np.asarray(wid, np.int64),
                 js_bodies=np.asarray(sb, np.int64).reshape(-1, 2), js_axis=np.asarray(sa).reshape(-1, 3),
                 js_coef=np.asarray(sc).reshape(-1, 4), js_ids=np.asarray(sid, np.int64))

@@ -60,3 +60,35 @@ def quad_grid(p0, du, dv, nu: int, nv: int):
     ids = np.arange((nu + 1) * (nv + 1)).reshape(nu + 1, nv + 1)
     quads = np.stack([ids[:-1, :-1].ravel(), ids[1:, :-1].ravel(), ids[1:, 1:].ravel(), ids[:-1, 1:].ravel()], 1)
     return coords, quads
+
+
+def shell_sphere(radius: float, n: int, center=(0.0, 0.0, 0.0)):
+    """Closed quad surface of a sphere: each cube face split n x n and projected (equal-angle) onto
+    the sphere; shared edge nodes merged; quads ordered so the normal (n1..n4 right-hand rule)
+    points outward. Returns (coords (m, 3), quads (6 n^2, 4), 0-based)."""
+    a = np.tan(np.linspace(-np.pi / 4, np.pi / 4, n + 1))
+    U, V = np.meshgrid(a, a, indexing="ij")
+    one = np.ones_like(U)
+    faces = [np.stack([one, U, V], -1), np.stack([-one, V, U], -1), np.stack([V, one, U], -1),
+             np.stack([U, -one, V], -1), np.stack([U, V, one], -1), np.stack([V, U, -one], -1)]
+    pts, quads = [], []
+    for F in faces:
+        P = F / np.linalg.norm(F, axis=-1, keepdims=True)
+        base = sum(len(p) for p in pts)
+        pts.append(P.reshape(-1, 3))
+        ids = base + np.arange((n + 1) ** 2).reshape(n + 1, n + 1)
+        q = np.stack([ids[:-1, :-1].ravel(), ids[1:, :-1].ravel(), ids[1:, 1:].ravel(), ids[:-1, 1:].ravel()], 1)
+        quads.append(q)
+    P = np.concatenate(pts)
+    Q = np.concatenate(quads)
+    key = np.round(P * 1e9).astype(np.int64)
+    uniq, inv = np.unique(key, axis=0, return_inverse=True)
+    inv = inv.reshape(-1)
+    coords = np.zeros((len(uniq), 3))
+    coords[inv] = P
+    Q = inv[Q]
+    X = coords[Q]
+    nrm = np.cross(X[:, 2] - X[:, 0], X[:, 3] - X[:, 1])
+    flip = np.einsum("ij,ij->i", nrm, X.mean(axis=1)) < 0.0
+    Q[flip] = Q[flip][:, ::-1]
+    return coords * radius + np.asarray(center, np.float64), Q

@@ -207,6 +207,9 @@ class Model:
     rb_node_body: wp.array = None  # body index per node or -1 (length 1 without bodies)
     rb_offset: wp.array = None  # body-frame offset of each body node from the centre [mm], vec3d
     constraints: dict = None  # constraints.build host arrays (joints, spotwelds, joint stiffness)
+    pr_shells: wp.array = None  # shells under pressure (*LOAD_SHELL_SET), one row per loaded shell
+    pr_curve: wp.array = None  # pressure curve index or -1
+    pr_scale: wp.array = None  # pressure scale [GPa]
     cons: dict = None  # their device arrays (see _build_constraint_tables)
     source: object = None  # the ModelBuilder this model was finalized from (host; for deck export)
 
@@ -242,6 +245,7 @@ class Model:
             joint_pairs=up("joint_pairs", int, (0, 2)), joint_axis=up("joint_axis", int, (0, 2)),
             joint_scale=up("joint_scale", float, 0), joint_meff=up("joint_meff", float, 0),
             weld_pairs=up("weld_pairs", int, (0, 2)), weld_normal=up("weld_normal", wp.vec3, 0),
+            weld_offset=up("weld_offset", wp.vec3, 0),
             weld_meff=up("weld_meff", float, 0), weld_strength=up("weld_strength", wp.vec4, 0),
             js_bodies=up("js_bodies", int, (0, 2)), js_axis=up("js_axis", wp.vec3d, 0), js_coef=up("js_coef", wp.vec4, 0),
         )
@@ -372,6 +376,7 @@ class Model:
             wall_pending=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.float64, device=d),
             **_rigid_state_arrays(self),
             **_constraint_state_arrays(self),
+            f_press=wp.zeros(nn if (self.pr_shells is not None and self.pr_shells.shape[0]) else 1, dtype=wp.vec3, device=d),
             wall_ke=wp.array(0.5 * self.wall_mass.numpy().astype(np.float64) * (self.wall_v0 ** 2).sum(axis=1), dtype=wp.float64, device=d),
             stress=wp.zeros(nh, dtype=vec6, device=d),
             eps_p=wp.zeros(nh, dtype=float, device=d),
@@ -425,6 +430,7 @@ def _constraint_state_arrays(model) -> dict:
     return dict(
         joint_force=wp.zeros(model.joint_pair_count, dtype=wp.vec3, device=d),
         weld_failed=wp.zeros(model.weld_count, dtype=int, device=d),
+        weld_rot=wp.array(np.tile([0.0, 0.0, 0.0, 1.0], (model.weld_count, 1)).astype(np.float32), dtype=wp.quat, device=d),
         weld_fail_time=wp.array(np.asarray(tf, np.float64), dtype=wp.float64, device=d),
         weld_fn=wp.zeros(model.weld_count, dtype=float, device=d),
         weld_fs=wp.zeros(model.weld_count, dtype=float, device=d),
@@ -477,10 +483,12 @@ class State:
     # normal / shear force [kN]; joint stiffness angle [rad]
     joint_force: wp.array
     weld_failed: wp.array
+    weld_rot: wp.array  # rotation of each weld's offset since t = 0
     weld_fail_time: wp.array
     weld_fn: wp.array
     weld_fs: wp.array
     js_angle: wp.array
+    f_press: wp.array  # nodal forces of the pressure loads [kN] (length 1 without)
     stress: wp.array
     eps_p: wp.array
     hg_stress: wp.array

@@ -18,6 +18,7 @@ from .kernels.contact import contact_nodes_to_segments, segment_centroids
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import shell_bt_forces
 from .kernels.nodes import node_update
+from .kernels.pressure import shell_pressure_forces
 from .kernels.rigid_body import rigid_body_gather, rigid_body_update
 from .kernels.rigid_wall import moving_wall_update, wall_force_partial
 from .kernels.solid_hex import hex_internal_forces
@@ -89,6 +90,11 @@ class ExplicitSolver:
                          s.f, s.moment, s.elem_dt],
                 device=m.device,
             )
+        if m.pr_shells.shape[0]:
+            s.f_press.zero_()
+            wp.launch(shell_pressure_forces, m.pr_shells.shape[0],
+                      inputs=[m.sh_nodes, s.sh_failed, m.pr_shells, m.pr_curve, m.pr_scale, m.curves, s.x, s.time],
+                      outputs=[s.f_press], device=m.device)
         if m.beam_count:
             wp.launch(
                 beam_forces,
@@ -134,8 +140,9 @@ class ExplicitSolver:
                       outputs=[s.f, s.joint_force], device=m.device)
         if m.weld_count:
             wp.launch(spotweld_forces, m.weld_count,
-                      inputs=[c["weld_pairs"], c["weld_normal"], c["weld_meff"], c["weld_strength"], s.x, s.dt, s.time],
-                      outputs=[s.f, s.weld_failed, s.weld_fail_time, s.weld_fn, s.weld_fs], device=m.device)
+                      inputs=[c["weld_pairs"], c["weld_normal"], c["weld_offset"], c["weld_meff"], c["weld_strength"], s.x,
+                              s.omega, s.dt, s.time],
+                      outputs=[s.f, s.weld_rot, s.weld_failed, s.weld_fail_time, s.weld_fn, s.weld_fs], device=m.device)
 
     def time_step(self, s: State) -> None:
         """dt^{n+1/2} = TSSFAC min_e dt_e (hierarchical reduction), t^{n+1} = t^n + dt."""
@@ -176,7 +183,7 @@ class ExplicitSolver:
             m.node_count,
             inputs=[m.mass, m.bc_mask, m.pm_index, m.pm_curve, m.pm_scale, wp.vec3(*m.gravity), int(m.gravity_curve),
                     float(m.controls.mass_damping), m.wall_mask, m.walls, s.wall_disp, s.wall_vel,
-                    m.load_index, m.load_curve, m.load_scale, m.inertia,
+                    m.load_index, m.load_curve, m.load_scale, s.f_press, m.inertia,
                     m.rb_node_body, m.rb_offset, s.rb_com, s.rb_quat, s.rb_omega,
                     m.curves, s.dt, s.time, s.f, s.moment],
             outputs=[s.x, s.v, s.a, s.omega, s.alpha, s.fc, s.contact_work, s.contact_pending, s.ext_work, s.ext_pending, s.damp_work, s.damp_pending, s.wall_force, s.status],

@@ -7,6 +7,9 @@ rcforc.csv  time, contact_id, fx fy fz, side                 (contact force on e
 matsum.csv  time, part_id, internal, kinetic, hourglass
 nodout.csv  time, node_id, x y z, vx vy vz, ax ay az        (*DATABASE_HISTORY_NODE nodes)
 rwforc.csv  time, wall_id, fx fy fz, normal                 (force on the wall)
+swforc.csv  time, weld_id, normal, shear, failed, fail_time  (*CONSTRAINED_SPOTWELD; fail_time -1 intact)
+deforc.csv  time, element_id, force                          (discrete elements, tension positive)
+jntforc.csv time, joint_id, fx fy fz                         (penalty joint force, summed over its pairs)
 
 Energies are read back and summed on the host (float64) only at output frames; the cycle never
 waits for them. Energies refer to t^n (the last force evaluation); nodout positions to t^{n+1}.
@@ -150,6 +153,12 @@ class ResultWriter:
         if model.contacts:
             F = u.force
             self._rcforc = self._open("rcforc.csv", [f"time[{t}]", "contact_id", f"fx[{F}]", f"fy[{F}]", f"fz[{F}]", "side[-]"])
+        F = u.force
+        self._swforc = self._open("swforc.csv", [f"time[{t}]", "weld_id", f"normal[{F}]", f"shear[{F}]", "failed",
+                                                 f"fail_time[{t}]"]) if model.weld_count else None
+        self._deforc = self._open("deforc.csv", [f"time[{t}]", "element_id", f"force[{F}]"]) if model.discrete_count else None
+        self._jntforc = self._open("jntforc.csv", [f"time[{t}]", "joint_id", f"fx[{F}]", f"fy[{F}]", f"fz[{F}]"]) \
+            if model.joint_pair_count else None
         self._rwforc = None
         if len(model.wall_ids):
             F = u.force
@@ -195,6 +204,20 @@ class ResultWriter:
                 F = cf.numpy().astype(np.float64).sum(axis=0)  # on the slave side
                 self._rcforc.writerow([f"{snap.time:.9g}", c.cid, *(f"{v:.9g}" for v in F), 1])
                 self._rcforc.writerow([f"{snap.time:.9g}", c.cid, *(f"{-v:.9g}" for v in F), 2])
+        if self._swforc is not None:
+            fn, fs, fl, ft = s.weld_fn.numpy(), s.weld_fs.numpy(), s.weld_failed.numpy(), s.weld_fail_time.numpy()
+            for k, wid in enumerate(m.constraints["weld_ids"]):
+                self._swforc.writerow([f"{snap.time:.9g}", int(wid), f"{fn[k]:.9g}", f"{fs[k]:.9g}", int(fl[k]),
+                                       f"{ft[k] if fl[k] else -1.0:.9g}"])
+        if self._deforc is not None:
+            for eid, fv in zip(m.discrete_ids, s.d_force.numpy()):
+                self._deforc.writerow([f"{snap.time:.9g}", int(eid), f"{fv:.9g}"])
+        if self._jntforc is not None:
+            jf = s.joint_force.numpy().astype(np.float64)
+            ids = m.constraints["joint_pair_id"]
+            for jid in dict.fromkeys(ids.tolist()):
+                F = jf[ids == jid].sum(axis=0)
+                self._jntforc.writerow([f"{snap.time:.9g}", int(jid), *(f"{c:.9g}" for c in F)])
         if self._rwforc is not None:
             for wid, F, normal in wall_force_totals(m, s):
                 self._rwforc.writerow([f"{snap.time:.9g}", int(wid), *(f"{c:.9g}" for c in F), f"{normal:.9g}"])

@@ -5,7 +5,8 @@ torques between rigid bodies (*CONSTRAINED_JOINT_STIFFNESS_GENERALIZED, about on
 A joint is a set of node pairs held together by stiff springs k = s m* / dt^2 (m* the pair's
 effective mass at the joint, s = 0.1 x RPS, LS-DYNA's penalty form): a spherical joint one
 pair, a revolute joint two pairs along its axis, a translational joint three pairs free along
-the axis. A spotweld is one pair with s = 0.1 that fails once (|f_n| / S_n)^N + (|f_s| / S_s)^M
+the axis. A spotweld is one pair with s = 0.1 on the change of the nodes' offset (turned with the
+nodes' mean spin), that fails once (|f_n| / S_n)^N + (|f_s| / S_s)^M
 >= 1 (or at time TF) and carries no force after.
 """
 import warp as wp
@@ -46,13 +47,14 @@ def joint_pair_forces(pairs: wp.array2d(dtype=int), axis: wp.array2d(dtype=int),
 
 
 @wp.kernel
-def spotweld_forces(pairs: wp.array2d(dtype=int), normal0: wp.array(dtype=wp.vec3), meff: wp.array(dtype=float),
-                    strength: wp.array(dtype=wp.vec4), x: wp.array(dtype=wp.vec3d), dt: wp.array(dtype=float),
-                    time: wp.array(dtype=wp.float64), f: wp.array(dtype=wp.vec3),
-                    failed: wp.array(dtype=int), fail_time: wp.array(dtype=wp.float64),
-                    fn_out: wp.array(dtype=float), fs_out: wp.array(dtype=float)):
-    """Intact welds: penalty link; failure by (|f_n|/S_n)^N + (|f_s|/S_s)^M >= 1 or t >= TF
-    (strength = S_n, S_s, N, M; TF in fail_time until failure)."""
+def spotweld_forces(pairs: wp.array2d(dtype=int), normal0: wp.array(dtype=wp.vec3), offset0: wp.array(dtype=wp.vec3),
+                    meff: wp.array(dtype=float), strength: wp.array(dtype=wp.vec4), x: wp.array(dtype=wp.vec3d),
+                    omega: wp.array(dtype=wp.vec3), dt: wp.array(dtype=float), time: wp.array(dtype=wp.float64),
+                    f: wp.array(dtype=wp.vec3), rot: wp.array(dtype=wp.quat), failed: wp.array(dtype=int),
+                    fail_time: wp.array(dtype=wp.float64), fn_out: wp.array(dtype=float), fs_out: wp.array(dtype=float)):
+    """Intact welds: a penalty link on x2 - x1 - R d0 (d0 the initial offset, R the weld's rotation,
+    integrated from its nodes' mean spin: shell nodes turn it, others leave it fixed); failure by
+    (|f_n|/S_n)^N + (|f_s|/S_s)^M >= 1 or t >= TF (strength = S_n, S_s, N, M; TF in fail_time)."""
     j = wp.tid()
     fn_out[j] = 0.0
     fs_out[j] = 0.0
@@ -63,9 +65,16 @@ def spotweld_forces(pairs: wp.array2d(dtype=int), normal0: wp.array(dtype=wp.vec
         return
     n1 = pairs[j, 0]
     n2 = pairs[j, 1]
-    d = wp.vec3(x[n2] - x[n1])
+    q = rot[j]
+    if omega.shape[0] == x.shape[0]:
+        w = 0.5 * (omega[n1] + omega[n2])
+        ang = wp.length(w) * h
+        if ang > 0.0:
+            q = wp.normalize(wp.quat_from_axis_angle(w / wp.length(w), ang) * q)
+            rot[j] = q
+    d = wp.vec3(x[n2] - x[n1]) - wp.quat_rotate(q, offset0[j])
     F = (0.1 * meff[j] / (h * h)) * d
-    nrm = normal0[j]  # weld axis (host: the nodes' line, or the shells' normal if they coincide)
+    nrm = wp.quat_rotate(q, normal0[j])  # weld axis
     s = strength[j]
     fn = wp.dot(F, nrm)
     fs = wp.length(F - fn * nrm)

@@ -28,6 +28,7 @@ def node_update(
     load_index: wp.array(dtype=int),
     load_curve: wp.array2d(dtype=int),
     load_scale: wp.array2d(dtype=float),
+    f_press: wp.array(dtype=wp.vec3),
     inertia: wp.array(dtype=float),
     rb_node_body: wp.array(dtype=int),
     rb_offset: wp.array(dtype=wp.vec3d),
@@ -107,6 +108,8 @@ def node_update(
                     fe[k] = fe[k] + val
                 else:
                     me[k - 3] = me[k - 3] + val
+    if f_press.shape[0] == mass.shape[0]:
+        fe = fe + f_press[i]  # pressure loads (kernels/pressure.py)
     fd = -(mass_damping * m) * wp.vec3(vo)
     ft = f[i] + fe + fd
     vn = vo + wp.vec3d(ft * (ha / m))

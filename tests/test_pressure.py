@@ -1,0 +1,40 @@
+"""Uniform pressure on shells (*LOAD_SHELL_SET) against membrane theory."""
+import numpy as np
+
+import warpcrash as wc
+from helpers import run_sampled
+from warpcrash.io.results import element_results, energy_snapshot
+from warpcrash.mesh import shell_sphere
+
+
+def test_pressurised_sphere_hoop_stress(device):
+    """A closed steel shell sphere (R 100, t 1, 864 quads) inflated by 0.1 MPa (ramped over 0.5 ms,
+    mass damping settles the breathing mode): the mean membrane stress is p R / (2 t) = 5 MPa
+    within 3% and the radius grows by p R^2 (1 - nu) / (2 E t) within 3% (measured 0.998 and 1.022;
+    with 8, 12, 16 quads per cube face the radius ratio is 1.077, 1.022, 1.008: faceting). The
+    elements at the cube corners carry some bending, so single elements lie within 15% (19%, 14%,
+    10% for 8, 12, 16). The pressure's work is external work: energy ratio within 1%."""
+    R, t, p = 100.0, 1.0, 1.0e-4
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+    b.add_section_shell(1, t, nip=3)
+    b.add_part(1, 1, 1)
+    xyz, quads = shell_sphere(R, 12)
+    nids = np.arange(1, len(xyz) + 1)
+    b.add_nodes(nids, xyz)
+    b.add_shells(np.arange(1, len(quads) + 1), 1, nids[quads])
+    lc = b.add_curve(1, [0.0, 0.5, 10.0], [0.0, 1.0, 1.0])
+    # outward normals: a negative pressure pushes along them (LS-DYNA sign)
+    b.add_shell_pressure(parts=[1], lcid=lc, scale=-p)
+    b.controls.mass_damping = 10.0
+    model = b.finalize(device)
+    solver, s = run_sampled(model, 1.5, every=50)
+    vm = element_results(model, s)["shell"]["von_mises"]
+    sigma = p * R / (2.0 * t)
+    assert abs(vm.mean() / sigma - 1.0) < 0.03
+    assert np.abs(vm / sigma - 1.0).max() < 0.15
+    r = np.linalg.norm(s.x.numpy(), axis=1).mean()
+    assert abs((r - R) / (p * R * R * (1 - 0.3) / (2 * 210.0 * t)) - 1.0) < 0.03
+    snap = energy_snapshot(model, s)
+    assert snap.external_work > 0.0
+    assert abs(snap.total / snap.external_work - 1.0) < 0.01
