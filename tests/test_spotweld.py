@@ -31,7 +31,7 @@ def weld_pull(direction, sn, ss, tmp_path, device):
 def test_spotweld_fails_at_its_strength(direction, tmp_path, device):
     """Pulled slowly along its axis the weld fails when the normal force reaches SN = 5 kN, pulled
     across at SS = 8 kN: failure time = strength / ramp rate within 3%, and swforc shows the force
-    at failure (the first row flagged failed) within 3% of the strength, zero after it."""
+    at failure within 3% of the strength (kept in the rows after failure), below it before."""
     sn, ss = 5.0, 8.0
     names, sw, t_fail, failed = weld_pull(direction, sn, ss, tmp_path, device)
     strength = sn if direction == "z" else ss
@@ -39,9 +39,10 @@ def test_spotweld_fails_at_its_strength(direction, tmp_path, device):
     assert abs(t_fail / strength - 1.0) < 0.03
     col = names.index("normal" if direction == "z" else "shear")
     broken = sw[sw[:, names.index("failed")] == 1]
+    intact = sw[sw[:, names.index("failed")] == 0]
     assert abs(np.abs(broken[0, col]) / strength - 1.0) < 0.03
+    assert np.abs(intact[:, col]).max() < strength
     assert abs(broken[0, names.index("fail_time")] - t_fail) < 1e-6  # written with 9 digits
-    assert np.all(broken[1:, col] == 0.0)
 
 
 def test_spotweld_input_errors():

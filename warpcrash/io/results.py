@@ -7,7 +7,8 @@ rcforc.csv  time, contact_id, fx fy fz, side                 (contact force on e
 matsum.csv  time, part_id, internal, kinetic, hourglass
 nodout.csv  time, node_id, x y z, vx vy vz, ax ay az        (*DATABASE_HISTORY_NODE nodes)
 rwforc.csv  time, wall_id, fx fy fz, normal                 (force on the wall)
-swforc.csv  time, weld_id, normal, shear, failed, fail_time  (*CONSTRAINED_SPOTWELD; fail_time -1 intact)
+swforc.csv  time, weld_id, normal, shear, failed, fail_time  (*CONSTRAINED_SPOTWELD; fail_time -1 intact;
+            once failed, normal and shear are the forces at failure)
 deforc.csv  time, element_id, force                          (discrete elements, tension positive)
 jntforc.csv time, joint_id, fx fy fz                         (penalty joint force, summed over its pairs)
 

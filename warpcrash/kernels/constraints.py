@@ -56,9 +56,7 @@ def spotweld_forces(pairs: wp.array2d(dtype=int), normal0: wp.array(dtype=wp.vec
     integrated from its nodes' mean spin: shell nodes turn it, others leave it fixed); failure by
     (|f_n|/S_n)^N + (|f_s|/S_s)^M >= 1 or t >= TF (strength = S_n, S_s, N, M; TF in fail_time)."""
     j = wp.tid()
-    fn_out[j] = 0.0
-    fs_out[j] = 0.0
-    if failed[j] != 0:
+    if failed[j] != 0:  # fn_out / fs_out keep the forces at failure
         return
     h = dt[1]
     if h <= 0.0:
