@@ -229,3 +229,43 @@ def test_pendulum_on_revolute_joint_period(device):
     assert len(tc) >= 2
     assert abs(np.diff(tc).mean() / T - 1.0) < 0.01
     assert np.abs(h[:, 2]).max() < 1e-3 * d
+
+
+def test_rigid_and_constraint_keywords_round_trip(tmp_path, device):
+    """*MAT_RIGID (CMO/CON1/CON2), *CONSTRAINED_RIGID_BODIES, _NODAL_RIGID_BODY, _EXTRA_NODES,
+    _JOINT_REVOLUTE/_SPHERICAL, _SPOTWELD and *LOAD_SHELL_SET written as a deck read back to the
+    same bodies, constraints and loads, and the same glstat over 40 ms."""
+    from warpcrash.io.keyword import read, write
+
+    b = pendulum(5.0, 25.0)
+    rigid_box(b, 3, 3, (1, 1, 1), (5.0, 5.0, 5.0), (40.0, 0.0, 0.0), first_node=300, first_elem=300)
+    b.merge_rigid_bodies(1, 3)
+    b.add_node(400, 0.0, 80.0, 0.0)
+    b.add_node(401, 5.0, 80.0, 0.0)
+    b.add_mass(400, 400, 0.001)
+    b.add_mass(401, 401, 0.001)
+    b.add_nodal_rigid_body(9, [400, 401])
+    b.add_node(402, 5.0, 80.0, 1.0)
+    b.add_mass(402, 402, 0.001)
+    b.add_spotweld(4, 401, 402, sn=1.0, ss=2.0)
+    b.add_material_elastic(8, 7.85e-6, 210.0, 0.3)
+    b.add_section_shell(8, 1.0, nip=3)
+    b.add_part(8, 8, 8)
+    b.add_nodes([600, 601, 602, 603], [[0, 200, 0], [10, 200, 0], [10, 210, 0], [0, 210, 0]])
+    b.add_shells([600], 8, [[600, 601, 602, 603]])
+    b.add_shell_pressure(parts=[8], scale=1e-6)
+    b.controls.end_time = 40.0
+    m1 = b.finalize(device)
+    write(m1, str(tmp_path / "r.k"))
+    m2 = read(str(tmp_path / "r.k")).finalize(device)
+    assert m2.rigid.labels == m1.rigid.labels
+    for name in ("mass", "com", "inertia", "con", "node_body"):
+        assert np.allclose(getattr(m1.rigid, name), getattr(m2.rigid, name)), name
+    for name in ("joint_pairs", "joint_scale", "weld_pairs", "weld_strength"):
+        assert np.allclose(m1.constraints[name], m2.constraints[name]), name
+    assert np.allclose(m1.pr_scale.numpy(), m2.pr_scale.numpy())
+    wc.simulate(m1, str(tmp_path / "a"))
+    wc.simulate(m2, str(tmp_path / "b"))
+    _, g1 = read_csv(str(tmp_path / "a" / "glstat.csv"))
+    _, g2 = read_csv(str(tmp_path / "b" / "glstat.csv"))
+    assert np.allclose(g1, g2, rtol=1e-6, atol=1e-12)

@@ -724,6 +724,97 @@ def _id_list(c: Ctx, start: int, off: int):
     return [v + off for v in ids]
 
 
+def _mat_rigid(c: Ctx) -> None:
+    """*MAT_RIGID (020): card 1 MID RO E PR; card 2 CMO CON1 CON2 (global constraints)."""
+    k0 = len(c.cards) - len(c.data_cards())
+    c.need(k0 + 1)
+    mid, ro, e, pr = c.floats(k0, ["mid", "ro", "e", "pr"])
+    cmo = con1 = con2 = 0
+    if len(c.cards) > k0 + 1 and c.cards[k0 + 1].text.strip():
+        cmo, con1, con2 = (int(v) for v in c.floats(k0 + 1, ["cmo", "con1", "con2"]))
+    _guard(c, c.cards[k0], c.r.b.add_material_rigid, int(mid) + c.tr.off("mat"), ro, e or 210.0, pr or 0.3,
+           cmo=cmo, con1=con1, con2=con2)
+
+
+def _constrained_rigid_bodies(c: Ctx) -> None:
+    """*CONSTRAINED_RIGID_BODIES: PIDM PIDS per card."""
+    for k, card in enumerate(c.cards):
+        if card.text.strip():
+            pm, ps = c.ints(k, ["pidm", "pids"])
+            c.r.b.merge_rigid_bodies(pm + c.tr.off("part"), ps + c.tr.off("part"))
+
+
+def _constrained_nodal_rigid_body(c: Ctx) -> None:
+    """*CONSTRAINED_NODAL_RIGID_BODY: PID CID NSID (a node set)."""
+    k0 = len(c.cards) - len(c.data_cards())
+    c.need(k0 + 1)
+    pid, cid, nsid = c.ints(k0, ["pid", "cid", "nsid"])
+    if cid:
+        raise InputError(f"{c.where(c.cards[k0])}: CID (local system) is not supported yet")
+    ref = {"set": nsid + c.tr.off("set")}
+    c.r._deferred.append(lambda: _guard(c, c.cards[k0], c.r.b.add_nodal_rigid_body, pid + c.tr.off("part"), ref))
+
+
+def _constrained_extra_nodes(c: Ctx) -> None:
+    """*CONSTRAINED_EXTRA_NODES_NODE (PID NID per card) / _SET (PID NSID)."""
+    is_set = c.name.endswith("_SET")
+    for k, card in enumerate(c.cards):
+        if card.text.strip():
+            pid, ref = c.ints(k, ["pid", "nsid" if is_set else "nid"])
+            nodes = _nodes_ref(c, ref, is_set)
+            c.r._deferred.append(lambda pid=pid, nodes=nodes, k=k: _guard(c, c.cards[k], c.r.b.add_extra_nodes,
+                                                                          pid + c.tr.off("part"), nodes))
+
+
+def _constrained_joint(c: Ctx) -> None:
+    """*CONSTRAINED_JOINT_SPHERICAL / _REVOLUTE / _TRANSLATIONAL: N1 .. N6 RPS DAMP (penalty)."""
+    kind = c.name.rsplit("_", 1)[1].lower()
+    k0 = 1 if c.option == "ID" else 0
+    c.need(k0 + 1)
+    jid = c.ints(0, ["jid"])[0] if c.option == "ID" else len(c.r.b.joints) + 1
+    v = c.floats(k0, ["n1", "n2", "n3", "n4", "n5", "n6", "rps", "damp"])
+    need = {"spherical": 2, "revolute": 4, "translational": 6}[kind]
+    nodes = [int(n) + c.tr.off("node") for n in v[:need]]
+    if v[7]:
+        c.r._warn(f"{c.where(c.cards[k0])}: joint DAMP ignored (undamped penalty joint)")
+    _guard(c, c.cards[k0], c.r.b.add_joint, jid, kind, nodes, rps=v[6] or 1.0)
+
+
+def _constrained_spotweld(c: Ctx) -> None:
+    """*CONSTRAINED_SPOTWELD[_ID]: N1 N2 SN SS N M TF EP."""
+    k0 = 1 if c.option == "ID" else 0
+    c.need(k0 + 1)
+    wid = c.ints(0, ["wid"])[0] if c.option == "ID" else len(c.r.b.spotwelds) + 1
+    n1, n2, sn, ss, n, m, tf, ep = c.floats(k0, ["n1", "n2", "sn", "ss", "n", "m", "tf", "ep"])
+    if ep and ep < 1e20:
+        c.r._warn(f"{c.where(c.cards[k0])}: spotweld EP (plastic strain failure) ignored")
+    _guard(c, c.cards[k0], c.r.b.add_spotweld, wid, int(n1) + c.tr.off("node"), int(n2) + c.tr.off("node"), sn, ss,
+           n or 2.0, m or 2.0, tf or 1e20)
+
+
+def _set_shell_list(c: Ctx) -> None:
+    k0 = len(c.cards) - len(c.data_cards())
+    c.need(k0 + 1)
+    sid = c.ints(k0, ["sid"])[0] + c.tr.off("set")
+    c.r.b.add_shell_set(sid, _id_list(c, k0 + 1, c.tr.off("elem")))
+
+
+def _load_shell(c: Ctx) -> None:
+    """*LOAD_SHELL_SET (SSID LCID SF AT) / *LOAD_SHELL_ELEMENT (EID LCID SF AT), per card."""
+    is_set = c.name.endswith("_SET")
+    for k, card in enumerate(c.cards):
+        if not card.text.strip():
+            continue
+        ref, lcid = c.ints(k, ["ssid" if is_set else "eid", "lcid"])
+        sf, at = c.floats(k, ["ssid", "lcid", "sf", "at"])[2:]
+        if at:
+            raise InputError(f"{c.where(card)}: field 'at' (arrival time) is not supported yet")
+        shells = {"set": ref + c.tr.off("set")} if is_set else [ref + c.tr.off("elem")]
+        lc = lcid + c.tr.off("curve") if lcid else None
+        c.r._deferred.append(lambda shells=shells, lc=lc, sf=sf or 1.0, card=card: _guard(
+            c, card, c.r.b.add_shell_pressure, shells=shells, lcid=lc, scale=sf))
+
+
 def _set_node_list(c: Ctx) -> None:
     k0 = len(c.cards) - len(c.data_cards())
     c.need(k0 + 1)
@@ -1129,6 +1220,20 @@ HANDLERS = {
     "MAT_S04": _mat_spring_nonlinear,
     "DEFINE_CURVE": _define_curve,
     "DEFINE_TRANSFORMATION": _define_transformation,
+    "MAT_RIGID": _mat_rigid,
+    "MAT_020": _mat_rigid,
+    "CONSTRAINED_RIGID_BODIES": _constrained_rigid_bodies,
+    "CONSTRAINED_NODAL_RIGID_BODY": _constrained_nodal_rigid_body,
+    "CONSTRAINED_EXTRA_NODES_NODE": _constrained_extra_nodes,
+    "CONSTRAINED_EXTRA_NODES_SET": _constrained_extra_nodes,
+    "CONSTRAINED_JOINT_SPHERICAL": _constrained_joint,
+    "CONSTRAINED_JOINT_REVOLUTE": _constrained_joint,
+    "CONSTRAINED_JOINT_TRANSLATIONAL": _constrained_joint,
+    "CONSTRAINED_SPOTWELD": _constrained_spotweld,
+    "SET_SHELL_LIST": _set_shell_list,
+    "SET_SHELL": _set_shell_list,
+    "LOAD_SHELL_SET": _load_shell,
+    "LOAD_SHELL_ELEMENT": _load_shell,
     "SET_NODE_LIST": _set_node_list,
     "SET_NODE": _set_node_list,
     "SET_PART_LIST": _set_part_list,

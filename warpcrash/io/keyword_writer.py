@@ -11,7 +11,7 @@ from ..builder import ModelBuilder
 from ..errors import InputError
 from ..model import Model
 
-LAW_KEYWORD = {1: "*MAT_ELASTIC", 24: "*MAT_PIECEWISE_LINEAR_PLASTICITY", 63: "*MAT_CRUSHABLE_FOAM",
+LAW_KEYWORD = {1: "*MAT_ELASTIC", 20: "*MAT_RIGID", 24: "*MAT_PIECEWISE_LINEAR_PLASTICITY", 63: "*MAT_CRUSHABLE_FOAM",
                1001: "*MAT_SPRING_ELASTIC", 1002: "*MAT_DAMPER_VISCOUS", 1004: "*MAT_SPRING_NONLINEAR_ELASTIC"}
 
 
@@ -81,6 +81,9 @@ def write(model, path: str) -> None:
         out.append(kw + "\n")
         if m.law == 1:
             out.append(_row(mid, p["ro"], p["e"], p["pr"]))
+        elif m.law == 20:
+            cmo = 1 if (p.get("con1", 0) or p.get("con2", 0)) else 0
+            out += [_row(mid, p["ro"], p["e"], p["pr"]), _row(cmo, p.get("con1", 0), p.get("con2", 0))]
         elif m.law == 24:
             out += [_row(mid, p["ro"], p["e"], p["pr"], p["sigy"], p["etan"], p["fail"] if p["fail"] > 0 else 1e21),
                     _row(0.0, 0.0, m.curve or 0, 0)]
@@ -147,7 +150,7 @@ def write(model, path: str) -> None:
         out += ["*SET_NODE_LIST\n", _row(sid)] + _id_rows(nodes)
     for sid, pids in sorted(b.part_sets.items()):
         out += ["*SET_PART_LIST\n", _row(sid)] + _id_rows(pids)
-    set_id = [max(list(b.node_sets) + list(b.part_sets) + [0]) + 1]
+    set_id = [max(list(b.node_sets) + list(b.part_sets) + list(b.shell_sets) + [0]) + 1]
 
     def node_set(nodes) -> int:
         sid = set_id[0]
@@ -184,6 +187,32 @@ def write(model, path: str) -> None:
     for w in b.walls:
         sid = 0 if w.nodes is None else node_set(w.nodes)
         out += _wall_cards(w, sid)
+    # rigid bodies and constraints
+    if b.rigid_merges:
+        out.append("*CONSTRAINED_RIGID_BODIES\n")
+        out += [_row(pm, ps) for pm, ps in b.rigid_merges]
+    for pid, nodes in b.nodal_rigid_bodies:
+        out += ["*CONSTRAINED_NODAL_RIGID_BODY\n", _row(pid, 0, node_set(nodes))]
+    for pid, nodes in b.extra_nodes:
+        out += ["*CONSTRAINED_EXTRA_NODES_SET\n", _row(pid, node_set(nodes))]
+    for j in b.joints:
+        out += [f"*CONSTRAINED_JOINT_{j['kind'].upper()}_ID\n", _row(j["jid"]),
+                _row(*(j["nodes"] + [0] * (6 - len(j["nodes"]))), j["rps"], 0.0)]
+    for w in b.spotwelds:
+        out += ["*CONSTRAINED_SPOTWELD_ID\n", _row(w["wid"]), _row(w["n1"], w["n2"], w["sn"], w["ss"], w["n"], w["m"], w["tf"])]
+    if b.joint_stiffness:
+        out.append("$ warpcrash joint stiffnesses (builder add_joint_stiffness) have no keyword here yet; not written\n")
+    for shells, parts, lcid, scale in b._pressures:
+        if shells is None:
+            shells = np.concatenate([np.asarray(e)[np.isin(pp, parts)] for e, pp in zip(b._sh_ids, b._sh_part)])
+        if lcid is None:  # constant pressure: a flat curve
+            lcid = free_curve[0]
+            free_curve[0] += 1
+            out += ["*DEFINE_CURVE\n", _row(lcid, 0, 1.0, 1.0), _row(0.0, 1.0), _row(1e20, 1.0)]
+        sid = set_id[0]
+        set_id[0] += 1
+        out += ["*SET_SHELL_LIST\n", _row(sid)] + _id_rows(shells)
+        out += ["*LOAD_SHELL_SET\n", _row(sid, lcid, scale)]
     slsfac = {con["slsfac"] for con in b.contacts}
     if len(slsfac) > 1:
         raise InputError("*CONTROL_CONTACT: contacts with different SLSFAC cannot share one deck")
