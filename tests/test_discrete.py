@@ -80,3 +80,36 @@ def test_nonlinear_spring_follows_curve(device):
     # 1/2 * 4 = 0.5 + (dmax - 1) + (dmax - 1)^2  ->  dmax = 1 + (-1 + sqrt(1 + 6)) / 2
     dmax = 1.0 + (-1.0 + np.sqrt(7.0)) / 2.0
     assert abs(x.max() / dmax - 1.0) < 0.005
+
+
+def test_suspension_components_follow_their_laws(tmp_path, device):
+    """Suspension element (spring 2 kN/mm, damper 0.05 kN ms/mm, bump stop after 20 mm compression,
+    rebound stop after 30 mm extension, stoppers 50 kN/mm) driven at 1 mm/ms into compression to
+    -40 mm and back out to +40 mm: deforc's four forces equal k d, c d', k_s (d + 20) below -20
+    and k_s (d - 30) above 30 at every output (1%, of the largest value of each)."""
+    import warpcrash as wc
+    from warpcrash.io.results import read_csv
+
+    b = wc.ModelBuilder()
+    b.add_node(1, 0.0, 0.0, 0.0)
+    b.add_node(2, 0.0, 0.0, 500.0)
+    b.add_spc([1])
+    b.add_mass(2, 2, 1.0)
+    ids = b.add_suspension(10, 10, 1, 2, k=2.0, c=0.05, upper=20.0, lower=30.0, k_stop=50.0)
+    lc = b.add_curve(99, [0.0, 40.0, 40.001, 200.0], [-1.0, -1.0, 1.0, 1.0])
+    b.add_prescribed_velocity([2], 3, lc, 1.0)
+    b.controls.dt_max = 0.01
+    b.controls.end_time = 120.0
+    b.controls.glstat_dt = 1.0
+    wc.simulate(b.finalize(device), str(tmp_path))
+    names, de = read_csv(str(tmp_path / "deforc.csv"))
+    t = np.unique(de[:, 0])
+    F = {k: de[de[:, 1] == e, 2] for k, e in ids.items()}
+    d = np.where(t <= 40.0, -t, -40.0 + (t - 40.0))
+    rate = np.where(t <= 40.0, -1.0, 1.0)
+    ok = (np.abs(t - 40.0) > 0.05) & (t > 0.05)  # the reversal instant and the start (no force yet)
+    exact = {"A": 2.0 * d, "B": 0.05 * rate, "C": np.where(d < -20.0, 50.0 * (d + 20.0), 0.0),
+             "D": np.where(d > 30.0, 50.0 * (d - 30.0), 0.0)}
+    for k in "ABCD":
+        err = np.abs(F[k][ok] - exact[k][ok]).max()
+        assert err < 0.01 * np.abs(exact[k]).max(), (k, err)

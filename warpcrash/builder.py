@@ -413,6 +413,34 @@ class ModelBuilder:
         self.shell_sets[sid] = np.asarray(eids, dtype=np.int64).reshape(-1)
         return sid
 
+    def add_suspension(self, eid: int, pid: int, n1: int, n2: int, k: float, c: float, upper: float, lower: float,
+                       k_stop: float | None = None) -> dict:
+        """Suspension between n1 (axle) and n2 (frame), as four *ELEMENT_DISCRETE on the same nodes, so
+        deforc reports each force (seed figures 54-55): A a linear spring k [kN/mm] (*MAT_SPRING_ELASTIC),
+        B a linear damper c [kN ms/mm] (*MAT_DAMPER_VISCOUS), C the upper (bump) stopper beyond a
+        compression of ``upper`` mm and D the lower (rebound) stopper beyond an extension of ``lower``
+        mm, both with stiffness k_stop (default 100 k; *MAT_SPRING_NONLINEAR_ELASTIC gap curves).
+        Elements, parts, sections and materials use ids eid..eid+3 and pid..pid+3."""
+        key = f"suspension {eid}"
+        if min(k, c, upper, lower) < 0.0:
+            raise InputError(f"{key}: k, c and the stopper gaps must be >= 0")
+        ks = 100.0 * k if k_stop is None else k_stop
+        if ks <= 0.0:
+            raise InputError(f"{key}: stopper stiffness must be > 0")
+        lc0 = max(list(self.curves) + [0]) + 1
+        self.add_curve(lc0, [-upper - 1.0, -upper, 0.0], [-ks, 0.0, 0.0])  # compression beyond the gap
+        self.add_curve(lc0 + 1, [0.0, lower, lower + 1.0], [0.0, 0.0, ks])  # extension beyond the gap
+        mats = [self.add_material_spring_elastic(pid, k), self.add_material_damper_viscous(pid + 1, c),
+                self.add_material_spring_nonlinear_elastic(pid + 2, lc0),
+                self.add_material_spring_nonlinear_elastic(pid + 3, lc0 + 1)]
+        out = {}
+        for j, (name, mid) in enumerate(zip("ABCD", mats)):
+            self.add_section_discrete(pid + j)
+            self.add_part(pid + j, pid + j, mid, title=f"suspension {eid} {name}")
+            self.add_discrete(eid + j, pid + j, n1, n2)
+            out[name] = eid + j
+        return out
+
     def add_discrete(self, eid: int, pid: int, n1: int, n2: int) -> None:
         """*ELEMENT_DISCRETE between nodes n1 and n2."""
         self._d_ids.append(eid)
