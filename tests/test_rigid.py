@@ -269,3 +269,47 @@ def test_rigid_and_constraint_keywords_round_trip(tmp_path, device):
     _, g1 = read_csv(str(tmp_path / "a" / "glstat.csv"))
     _, g2 = read_csv(str(tmp_path / "b" / "glstat.csv"))
     assert np.allclose(g1, g2, rtol=1e-6, atol=1e-12)
+
+
+def turning_body(k, k_stop=0.0, stop=0.0, w0=0.0):
+    """A rigid plate (part 1) on a revolute joint (axis z through its centre) to a fixed rigid block
+    (part 2), with a rotational spring k and a stop about that axis (the steering's FTSPRING, FSPTB)."""
+    b = wc.ModelBuilder()
+    n1, _, _ = rigid_box(b, 1, 1, (2, 2, 1), (40.0, 40.0, 5.0), (-20.0, -20.0, -2.5))
+    rigid_box(b, 2, 2, (1, 1, 1), (10.0, 10.0, 10.0), (-5.0, -5.0, 20.0), first_node=100, first_elem=100,
+              cmo=1, con1=7, con2=7)
+    for nid, z in ((200, 0.0), (201, 0.0), (202, 10.0), (203, 10.0)):
+        b.add_node(nid, 0.0, 0.0, z)
+    b.add_extra_nodes(1, [200, 202])
+    b.add_extra_nodes(2, [201, 203])
+    b.add_joint(1, "revolute", [200, 201, 202, 203])
+    b.add_joint_stiffness(1, 2, 1, (0.0, 0.0, 1.0), k=k, stop=stop, k_stop=k_stop)
+    b.set_initial_velocity(list(n1) + [200, 202], (0.0, 0.0, 0.0), omega=(0.0, 0.0, w0), center=(0.0, 0.0, 0.0))
+    b.controls.dt_max = 0.01
+    return b
+
+
+def test_joint_stiffness_spring_and_stop(device):
+    """Rotational spring k on a revolute joint: the plate swings with T = 2 pi sqrt(I / k) (1%); with a
+    stop at 0.02 rad of stiffness 10 k the largest angle theta_m solves 1/2 I w0^2 = 1/2 k theta_m^2 +
+    1/2 k_s (theta_m - theta_s)^2 (1%)."""
+    k = 50.0
+    m = turning_body(k, w0=0.05).finalize(device)
+    I = m.rigid.inertia[0][2, 2]
+    T = 2 * np.pi * np.sqrt(I / k)
+    hist = []
+    run_sampled(m, 2.2 * T, every=2, sample=lambda s, t: hist.append((t, float(s.js_angle.numpy()[0]))))
+    h = np.asarray(hist)
+    up = np.nonzero((h[:-1, 1] < 0) & (h[1:, 1] >= 0))[0]
+    tc = h[up, 0] - h[up, 1] * (h[up + 1, 0] - h[up, 0]) / (h[up + 1, 1] - h[up, 1])
+    assert len(tc) >= 2 and abs(np.diff(tc).mean() / T - 1.0) < 0.01
+    w0, ts, ks = 0.05, 0.02, 10.0 * k
+    m = turning_body(k, k_stop=ks, stop=ts, w0=w0).finalize(device)
+    hist = []
+    run_sampled(m, 0.5 * T, every=2, sample=lambda s, t: hist.append(float(s.js_angle.numpy()[0])))
+    E = 0.5 * I * w0**2
+    # 1/2 (k + ks) th^2 - ks ts th + 1/2 ks ts^2 - E = 0
+    a, bq, cq = 0.5 * (k + ks), -ks * ts, 0.5 * ks * ts**2 - E
+    th_m = (-bq + np.sqrt(bq * bq - 4 * a * cq)) / (2 * a)
+    assert np.sqrt(2 * E / k) > ts  # the stop is reached
+    assert abs(max(hist) / th_m - 1.0) < 0.01
