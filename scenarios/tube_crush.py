@@ -80,7 +80,7 @@ def build(h: float = H, length: float = L, end_time: float = 10.0, speed: float 
         b.add_shells(np.arange(len(conn) + 1, len(conn) + 1 + len(quads)), 2, quads)
         b.add_extra_nodes(2, list(ids[-1]))
         b.set_initial_velocity(list(pids.ravel()) + list(ids[-1]), (0.0, 0.0, -speed))
-        b.add_contact(1, "single_surface", parts=[1, 2], friction=0.2)
+        b.add_contact(1, "single_surface", parts=[1], friction=0.2)  # the tube only: the plate is tied to it
     b.controls.end_time = end_time
     b.controls.glstat_dt = 0.1
     return b

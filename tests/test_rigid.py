@@ -313,3 +313,47 @@ def test_joint_stiffness_spring_and_stop(device):
     th_m = (-bq + np.sqrt(bq * bq - 4 * a * cq)) / (2 * a)
     assert np.sqrt(2 * E / k) > ts  # the stop is reached
     assert abs(max(hist) / th_m - 1.0) < 0.01
+
+
+def test_wheel_on_revolute_axle_rolls_at_100_km_h(device):
+    """A rigid wheel (R 300, 20 kg, 120 facets) on a revolute joint to a 200 kg axle body (guided in
+    the x-z plane) rolls on a rigid ground part with friction 0.9 at 100 km/h under gravity:
+    v = omega R within 1% at every sample over 0.5 s, and the speed stays within 1% (a development
+    run with dt 0.01 ms gave 1.4e-4 and 1e-5; a rigid polygon rolls that smoothly because the
+    penalty contact's vertical frequency, ~1 rad/ms with the axle's mass, filters the facet bumps)."""
+    from warpcrash import barriers
+    from warpcrash.mesh import cylinder_surface
+
+    V, T, R, W = 27.7778, 500.0, 300.0, 200.0
+    b = wc.ModelBuilder()
+    xyz, q = cylinder_surface(R, W, 120, 4, base=(0.0, -W / 2, R + 1.0), axis=(0, 1, 0))
+    b.add_material_rigid(1, 20.0 / (2 * np.pi * R * W * 2.0))
+    b.add_section_shell(1, 2.0, nip=1)
+    b.add_part(1, 1, 1)
+    nw = np.arange(1, len(xyz) + 1)
+    b.add_nodes(nw, xyz)
+    b.add_shells(np.arange(1, len(q) + 1), 1, nw[q])
+    b.add_material_rigid(2, 200.0 / 20.0**3, cmo=1, con1=2, con2=7)
+    b.add_section_solid(2)
+    b.add_part(2, 2, 2)
+    na, _, _ = add_hex_block(b, 2, 1, 1, 1, (20.0, 20.0, 20.0), origin=(-10, -10, R + 1 - 10), first_node=5000,
+                             first_element=5000)
+    for nid, y in ((9000, 0.0), (9001, 0.0), (9002, 50.0), (9003, 50.0)):
+        b.add_node(nid, 0.0, y, R + 1.0)
+    b.add_extra_nodes(1, [9000, 9002])
+    b.add_extra_nodes(2, [9001, 9003])
+    b.add_joint(1, "revolute", [9000, 9001, 9002, 9003])
+    barriers.ground_plane(b, 3, (-500.0, -200.0, -0.5), V * T + 1000.0, 400.0, 100.0)
+    b.add_contact(1, "nodes_to_surface", slave_nodes=list(nw), master_parts=[3], friction=0.9)
+    b.set_gravity(0.0, 0.0, -G)
+    b.set_initial_velocity(list(nw) + [9000, 9002], (V, 0, 0), omega=(0, V / R, 0), center=(0.0, 0.0, R + 1.0))
+    b.set_initial_velocity(list(na) + [9001, 9003], (V, 0, 0))
+    b.controls.dt_max = 0.02
+    m = b.finalize(device)
+    h = []
+    run_sampled(m, T, every=250, sample=lambda s, t: h.append((t, s.rb_vel.numpy()[0, 0], s.rb_omega.numpy()[0, 1],
+                                                               s.rb_vel.numpy()[1, 0])))
+    h = np.asarray(h)
+    assert h[-1, 0] >= T
+    assert np.abs(h[:, 2] * R / h[:, 1] - 1.0).max() < 0.01
+    assert np.abs(h[:, 3] / V - 1.0).max() < 0.01

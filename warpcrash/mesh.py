@@ -92,3 +92,22 @@ def shell_sphere(radius: float, n: int, center=(0.0, 0.0, 0.0)):
     flip = np.einsum("ij,ij->i", nrm, X.mean(axis=1)) < 0.0
     Q[flip] = Q[flip][:, ::-1]
     return coords * radius + np.asarray(center, np.float64), Q
+
+
+def cylinder_surface(radius: float, length: float, n_around: int, n_along: int, base=(0.0, 0.0, 0.0),
+                     axis=(0.0, 0.0, 1.0)):
+    """Open cylinder mantle of quads from ``base`` along ``axis``: (coords, quads 0-based, normals
+    outward)."""
+    a = np.asarray(axis, np.float64)
+    a = a / np.linalg.norm(a)
+    e1 = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(a, e1)
+    ang = 2.0 * np.pi * np.arange(n_around) / n_around
+    ring = radius * (np.cos(ang)[:, None] * e1 + np.sin(ang)[:, None] * e2)
+    zs = np.linspace(0.0, length, n_along + 1)
+    coords = (np.asarray(base, np.float64) + zs[:, None, None] * a + ring[None]).reshape(-1, 3)
+    ids = np.arange(len(coords)).reshape(n_along + 1, n_around)
+    j2 = (np.arange(n_around) + 1) % n_around
+    quads = np.stack([ids[:-1, :].ravel(), ids[:-1, j2].ravel(), ids[1:, j2].ravel(), ids[1:, :].ravel()], 1)
+    return coords, quads
