@@ -356,3 +356,43 @@ def test_beam_fails_at_plastic_strain_and_keeps_energy(tmp_path, device):
     names, g = read_csv(str(tmp_path / "glstat.csv"))
     assert g[-1, names.index("eroded")] > 0.0
     assert np.all(np.abs(g[5:, names.index("energy_ratio")] - 1.0) < 0.02)
+
+
+def test_beam_mount_fails_at_its_plastic_strain(tmp_path, device):
+    """An engine-mount beam (MAT_024, SIGY 0.3, ETAN 0.5 GPa, FAIL 0.1) pulled at 1 m/s breaks when a
+    section point reaches eps_p = FAIL: at log strain ln(L/L0) = FAIL + sigma(FAIL)/E (3%: one time
+    step of stretch), and the energy balance keeps its eroded energy (ratio within 1% after the first
+    millisecond). Once every element has failed the step no longer has an element limit: it stays
+    at its last value (this test found dt jumping to 1e30 there)."""
+    import warpcrash as wc
+    from warpcrash.io.results import read_csv
+
+    b = wc.ModelBuilder()
+    b.add_material_piecewise_linear_plasticity(1, 7.85e-6, 210.0, 0.3, sigy=0.3, etan=0.5, fail=0.1)
+    b.add_section_beam(1, "circle", (10.0,))
+    b.add_part(1, 1, 1)
+    b.add_node(1, 0.0, 0.0, 0.0)
+    b.add_node(2, 100.0, 0.0, 0.0)
+    b.add_beams([1], 1, [[1, 2]], orientation=[(0.0, 0.0, 1.0)])
+    b.add_spc([1], True, True, True, True, True, True)
+    lc = b.add_curve(1, [0.0, 1e6], [1.0, 1.0])
+    b.add_prescribed_velocity([2], 1, lc, 1.0)
+    b.add_spc([2], False, True, True, True, True, True)
+    b.controls.end_time = 15.0
+    b.controls.glstat_dt = 0.05
+    model = b.finalize(device)
+    hist = []
+    solver, s = run_sampled(model, 15.0, every=20, sample=lambda s, t: hist.append((t, int(s.bm_failed.numpy()[0]),
+                                                                                   float(s.x.numpy()[1, 0]))))
+    h = np.asarray(hist)
+    k = np.argmax(h[:, 1] == 1)
+    assert h[k, 1] == 1
+    E, sy, et = 210.0, 0.3, 0.5
+    hp = E * et / (E - et)
+    strain = np.log(h[k, 2] / 100.0)
+    assert abs(strain / (0.1 + (sy + hp * 0.1) / E) - 1.0) < 0.03
+    res = wc.simulate(model, str(tmp_path))
+    names, g = read_csv(str(tmp_path / "glstat.csv"))
+    assert g[-1, names.index("eroded")] > 0.0
+    late = g[:, 0] > 1.0  # the first 1 ms: the start of the prescribed motion dominates a tiny total
+    assert np.all(np.abs(g[late, names.index("energy_ratio")] - 1.0) < 0.01)

@@ -1036,8 +1036,10 @@ class ModelBuilder:
                     where = f" (used by *ELEMENT_DISCRETE {int(discrete_ids[hit[0]])})"
             raise InputError(f"*NODE {nid}: zero mass on an unconstrained node{where}; add *ELEMENT_MASS or fix it")
 
-        if nh + nd + nsh + nbm == 0 and self.controls.dt_max <= 0.0 and self.controls.dt_max_curve is None:
-            raise InputError("*CONTROL_TIMESTEP: a model without elements needs a maximum time step (dt_max)")
+        n_rigid_el = int(np.sum(mat_law[part_mat[hex_part]] == 20)) + int(np.sum(mat_law[part_mat[sh_part]] == 20)) \
+            + int(np.sum(mat_law[part_mat[bm_part]] == 20))
+        if nh + nd + nsh + nbm - n_rigid_el == 0 and self.controls.dt_max <= 0.0 and self.controls.dt_max_curve is None:
+            raise InputError("*CONTROL_TIMESTEP: a model without deformable elements needs a maximum time step (dt_max)")
 
         # rigid bodies (host assembly; warpcrash/rigid.py)
         from . import rigid as rigid_mod

@@ -40,6 +40,8 @@ def dt_finalize(
     for k in range(partial.shape[0]):
         mn = wp.min(mn, partial[k])
     h = scale * mn
+    if mn >= 0.5 * BIG_DT and dt[1] > 0.0:
+        h = dt[1]  # no element limits the step any more (all eroded): keep the last one
     cap = dt_max
     if dt_max_curve >= 0:
         cap = curve_value(curves, dt_max_curve, float(time[0]))
