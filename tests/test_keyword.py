@@ -248,11 +248,11 @@ def test_include_errors_name_file_and_line(tmp_path):
 
 
 def test_unsupported_keywords_warn_once_or_fail_strict(tmp_path):
-    (tmp_path / "d.k").write_text("*KEYWORD\n*MAT_RIGID\n1 7.8e-6 210 0.3\n*MAT_RIGID\n2 7.8e-6 210 0.3\n*END\n")
+    (tmp_path / "d.k").write_text("*KEYWORD\n*MAT_JOHNSON_COOK\n1 7.8e-6 210 0.3\n*MAT_JOHNSON_COOK\n2 7.8e-6 210 0.3\n*END\n")
     r = DeckReader()
-    with pytest.warns(UserWarning, match=r"\*MAT_RIGID: not supported yet, 2 block\(s\) ignored \(first at d\.k:2\)"):
+    with pytest.warns(UserWarning, match=r"\*MAT_JOHNSON_COOK: not supported yet, 2 block\(s\) ignored \(first at d\.k:2\)"):
         r.read(str(tmp_path / "d.k"))
-    with pytest.raises(wc.InputError, match=r"\*MAT_RIGID: not supported yet.*--strict"):
+    with pytest.raises(wc.InputError, match=r"\*MAT_JOHNSON_COOK: not supported yet.*--strict"):
         DeckReader(strict=True).read(str(tmp_path / "d.k"))
 
 

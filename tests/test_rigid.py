@@ -357,3 +357,48 @@ def test_wheel_on_revolute_axle_rolls_at_100_km_h(device):
     assert h[-1, 0] >= T
     assert np.abs(h[:, 2] * R / h[:, 1] - 1.0).max() < 0.01
     assert np.abs(h[:, 3] / V - 1.0).max() < 0.01
+
+
+def test_rigid_part_target_mass_scales_density():
+    """set_rigid_part_mass: the part's density is scaled to give exactly that mass (the seed's mass
+    parameters), the inertia scales with it."""
+    b = wc.ModelBuilder()
+    rigid_box(b, 1, 1, (2, 1, 1), (20.0, 10.0, 10.0), (0.0, 0.0, 0.0))
+    b.controls.dt_max = 1e-3
+    m1 = b.finalize("cpu")
+    b.set_rigid_part_mass(1, 750.0)
+    m2 = b.finalize("cpu")
+    assert abs(m2.rigid.mass[0] - 750.0) < 1e-9 * 750.0
+    assert np.allclose(m2.rigid.inertia[0], m1.rigid.inertia[0] * 750.0 / m1.rigid.mass[0], rtol=1e-9)
+
+
+def test_translational_joint_slides_along_its_axis(device):
+    """A rigid block on a translational joint (axis inclined 30 deg in x-z) to a fixed block slides
+    under gravity with a = g sin 30 along the axis (1%) and does not leave it (1e-3 mm) or turn
+    (1e-4 rad)."""
+    th = np.radians(30.0)
+    ax = np.array([np.cos(th), 0.0, -np.sin(th)])
+    b = wc.ModelBuilder()
+    rigid_box(b, 1, 1, (1, 1, 1), (10.0, 10.0, 10.0), (-5.0, -5.0, -5.0))
+    rigid_box(b, 2, 2, (1, 1, 1), (10.0, 10.0, 10.0), (-5.0, -5.0, 30.0), first_node=100, first_elem=100,
+              cmo=1, con1=7, con2=7)
+    pts = [(0.0, 0.0, 0.0), tuple(20.0 * ax), (0.0, 10.0, 0.0)]
+    nid = 200
+    for p in pts:
+        b.add_node(nid, *p)
+        b.add_node(nid + 1, *p)
+        b.add_extra_nodes(1, [nid])
+        b.add_extra_nodes(2, [nid + 1])
+        nid += 2
+    b.add_joint(1, "translational", [200, 201, 202, 203, 204, 205])
+    b.set_gravity(0.0, 0.0, -G)
+    b.controls.dt_max = 0.02
+    m = b.finalize(device)
+    T = 20.0
+    solver, s = run_sampled(m, T, every=100)
+    t = float(s.time.numpy()[0])
+    u = s.rb_com.numpy()[0] - m.rigid.com[0]
+    along = u @ ax
+    assert abs(along / (0.5 * G * np.sin(th) * t * t) - 1.0) < 0.01
+    assert np.linalg.norm(u - along * ax) < 1e-3
+    assert 2.0 * np.linalg.norm(s.rb_quat.numpy()[0][:3]) < 1e-4  # rotation angle [rad]

@@ -105,6 +105,7 @@ class ModelBuilder:
         self.contacts: list[dict] = []
         self.history_nodes: list[int] = []
         self.rigid_merges: list[tuple[int, int]] = []  # *CONSTRAINED_RIGID_BODIES (master, slave part)
+        self.rigid_mass_targets: dict[int, float] = {}  # rigid part -> mass [kg] (density scaled)
         self.nodal_rigid_bodies: list[tuple[int, np.ndarray]] = []  # *CONSTRAINED_NODAL_RIGID_BODY
         self.extra_nodes: list[tuple[int, np.ndarray]] = []  # *CONSTRAINED_EXTRA_NODES (part, nodes)
         self.joints: list[dict] = []  # *CONSTRAINED_JOINT_*
@@ -199,6 +200,13 @@ class ModelBuilder:
         if cmo == 0:
             con1 = con2 = 0
         return self._add_material(mid, 20, key, dict(ro=ro, e=e, pr=pr, con1=int(con1), con2=int(con2)))
+
+    def set_rigid_part_mass(self, pid: int, mass: float) -> None:
+        """Give rigid part ``pid`` the mass ``mass`` [kg] by scaling its density over its elements (as
+        the seed's ENGMAS, GBXMASS, CARGMASS, BOXnMASS parameters set densities)."""
+        if mass <= 0.0:
+            raise InputError(f"*PART {pid}: target mass must be > 0")
+        self.rigid_mass_targets[int(pid)] = float(mass)
 
     def merge_rigid_bodies(self, pidm: int, pids: int) -> None:
         """*CONSTRAINED_RIGID_BODIES: rigid part ``pids`` moves with rigid part ``pidm``."""

@@ -109,48 +109,53 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
             raise InputError(f"{what}: node {int(node_ids[i])} already belongs to rigid body '{labels[prev[np.argmax(clash)]]}'")
         node_body[nodes] = bi
 
-    def rho_of(pi):
+    def rho_nominal(pi):
         return b.materials[b.parts[int(part_ids[pi])].mid].params["ro"]
+
+    # target part masses (density scaled): the part's volume first
+    rho_scale = {}
+    if b.rigid_mass_targets:
+        vol = np.zeros(len(part_ids))
+        for e in range(len(hex_nodes)):
+            if pidx_body[hex_part[e]] >= 0:
+                vol[hex_part[e]] += sum(w for _, w in _hex_points(xyz[hex_nodes[e]], 1.0))
+        for e in range(len(sh_nodes)):
+            if pidx_body[sh_part[e]] >= 0:
+                vol[sh_part[e]] += sum(w for _, w, _ in _shell_points(xyz[sh_nodes[e]], sh_t[e], 1.0))
+        for e in range(len(bm_nodes)):
+            if pidx_body[bm_part[e]] >= 0:
+                vol[bm_part[e]] += part_area[bm_part[e]] * np.linalg.norm(xyz[bm_nodes[e, 1]] - xyz[bm_nodes[e, 0]])
+        for p, target in b.rigid_mass_targets.items():
+            if p not in body_of_part:
+                raise InputError(f"*PART {p}: a target mass needs a *MAT_RIGID part")
+            pi = part_index[p]
+            if vol[pi] <= 0.0:
+                raise InputError(f"*PART {p}: no elements to carry the target mass")
+            rho_scale[pi] = target / (vol[pi] * rho_nominal(pi))
+
+    def rho_of(pi):
+        return rho_nominal(pi) * rho_scale.get(int(pi), 1.0)
 
     # hexahedra: 2x2x2 Gauss points of the trilinear map
     for e in np.nonzero(pidx_body[hex_part] >= 0)[0] if len(hex_nodes) else []:
         bi = pidx_body[hex_part[e]]
-        P = xyz[hex_nodes[e]]
         claim(hex_nodes[e], bi, f"*MAT_RIGID part {int(part_ids[hex_part[e]])}")
-        rho = rho_of(hex_part[e])
-        pts, wts = [], []
-        for a in G2:
-            for bb in G2:
-                for cc in G2:
-                    N, dN = _hex_shape(a, bb, cc)
-                    J = dN.T @ P
-                    pts.append(N @ P)
-                    wts.append(rho * np.linalg.det(J))
-        w = np.asarray(wts)
-        m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], w, np.asarray(pts))
-        rigid_elem_mass[hex_nodes[e]] += w.sum() / 8.0
+        pw = _hex_points(xyz[hex_nodes[e]], rho_of(hex_part[e]))
+        w = np.array([q for _, q in pw])
+        m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], w, np.array([p for p, _ in pw]))
+        rigid_elem_mass[hex_nodes[e]] += w.sum() / 8.0 / rho_scale.get(int(hex_part[e]), 1.0)
     # shells: 2x2 points of the bilinear surface, thickness term
     for e in np.nonzero(pidx_body[sh_part] >= 0)[0] if len(sh_nodes) else []:
         bi = pidx_body[sh_part[e]]
-        P = xyz[sh_nodes[e]]
         claim(sh_nodes[e], bi, f"*MAT_RIGID part {int(part_ids[sh_part[e]])}")
-        rho, t = rho_of(sh_part[e]), sh_t[e]
-        pts, wts, nrm = [], [], []
-        for a in G2:
-            for bb in G2:
-                N = 0.25 * np.array([(1 - a) * (1 - bb), (1 + a) * (1 - bb), (1 + a) * (1 + bb), (1 - a) * (1 + bb)])
-                dNa = 0.25 * np.array([-(1 - bb), (1 - bb), (1 + bb), -(1 + bb)])
-                dNb = 0.25 * np.array([-(1 - a), -(1 + a), (1 + a), (1 - a)])
-                cr = np.cross(dNa @ P, dNb @ P)
-                pts.append(N @ P)
-                wts.append(rho * t * np.linalg.norm(cr))
-                nrm.append(cr / max(np.linalg.norm(cr), 1e-300))
-        w = np.asarray(wts)
-        m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], w, np.asarray(pts))
-        for wk, nk in zip(w, nrm):
+        t = sh_t[e]
+        pw = _shell_points(xyz[sh_nodes[e]], t, rho_of(sh_part[e]))
+        w = np.array([q for _, q, _ in pw])
+        m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], w, np.array([p for p, _, _ in pw]))
+        for _, wk, nk in pw:
             Ipar[bi] += wk * t * t / 12.0 * (np.eye(3) - np.outer(nk, nk))
         uniq = np.unique(sh_nodes[e])
-        rigid_elem_mass[uniq] += w.sum() / len(uniq)
+        rigid_elem_mass[uniq] += w.sum() / len(uniq) / rho_scale.get(int(sh_part[e]), 1.0)
     # beams: 2 points along the axis
     for e in np.nonzero(pidx_body[bm_part] >= 0)[0] if len(bm_nodes) else []:
         bi = pidx_body[bm_part[e]]
@@ -159,7 +164,7 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
         mass = rho_of(bm_part[e]) * part_area[bm_part[e]] * np.linalg.norm(P[1] - P[0])
         pts = np.array([P[0] * (1 - s) + P[1] * s for s in (0.5 + 0.5 * G2)])
         m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], np.full(2, mass / 2.0), pts)
-        rigid_elem_mass[bm_nodes[e]] += mass / 2.0
+        rigid_elem_mass[bm_nodes[e]] += mass / 2.0 / rho_scale.get(int(bm_part[e]), 1.0)
     # extra nodes and nodal rigid bodies
     for pid, nodes in b.extra_nodes:
         if pid not in body_of_part:
@@ -225,6 +230,30 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
                        node_body=node_body, v0=v_b, omega0=w_b, chunk_body=np.asarray(cb), chunk_start=np.asarray(cs),
                        chunk_count=np.asarray(cc), chunk_nodes=np.asarray(cn), body_chunk_start=np.asarray(bcs),
                        body_chunk_count=np.asarray(bcc))
+
+
+def _hex_points(P, rho):
+    """(point, mass weight) at the 2x2x2 Gauss points of a hexahedron."""
+    out = []
+    for a in G2:
+        for bb in G2:
+            for cc in G2:
+                N, dN = _hex_shape(a, bb, cc)
+                out.append((N @ P, rho * np.linalg.det(dN.T @ P)))
+    return out
+
+
+def _shell_points(P, t, rho):
+    """(point, mass weight, unit normal) at the 2x2 points of a bilinear shell of thickness t."""
+    out = []
+    for a in G2:
+        for bb in G2:
+            N = 0.25 * np.array([(1 - a) * (1 - bb), (1 + a) * (1 - bb), (1 + a) * (1 + bb), (1 - a) * (1 + bb)])
+            dNa = 0.25 * np.array([-(1 - bb), (1 - bb), (1 + bb), -(1 + bb)])
+            dNb = 0.25 * np.array([-(1 - a), -(1 + a), (1 + a), (1 - a)])
+            cr = np.cross(dNa @ P, dNb @ P)
+            out.append((N @ P, rho * t * np.linalg.norm(cr), cr / max(np.linalg.norm(cr), 1e-300)))
+    return out
 
 
 def _hex_shape(a, b, c):
