@@ -19,12 +19,13 @@ MASS = 250.0  # crushing mass [kg]: 12.5 kJ, several times the crush energy of 1
 
 
 def build(h: float = H, length: float = L, end_time: float = 10.0, speed: float = SPEED, mass: float = MASS,
-          impactor: str = "rigid") -> ModelBuilder:
+          impactor: str = "wall") -> ModelBuilder:
     """The tube meshed with square shells of about ``h`` mm, fixed at z = 0, crushed from z =
-    ``length`` by ``mass`` at ``speed``: ``impactor`` 'rigid' a *MAT_RIGID plate (part 2, guided
-    along z) with the tube's top edge tied to it (*CONSTRAINED_EXTRA_NODES), 'wall' a moving
-    planar rigid wall (the top edge free against it, friction 1). A 0.1 mm dent 8 mm below the
-    top (about half a fold) triggers the first fold."""
+    ``length`` by ``mass`` at ``speed``: ``impactor`` 'wall' a moving planar rigid wall (a platen:
+    the top edge free against it, friction 1, as in drop tests), 'rigid' a *MAT_RIGID plate
+    (part 2, guided along z) with the tube's top edge tied to it (*CONSTRAINED_EXTRA_NODES: a
+    clamped end, stiffer first fold). A 0.1 mm dent 8 mm below the top (about half a fold)
+    triggers the first fold."""
     b = ModelBuilder()
     b.add_material_piecewise_linear_plasticity(1, 7.85e-6, 210.0, 0.3, sigy=SIGMA0, etan=0.0)
     b.add_section_shell(1, T, nip=5)
@@ -118,9 +119,14 @@ def crush_history(model, end_time: float, every: int = 25):
     return np.asarray(stroke), np.asarray(force), solver, s
 
 
+def fold_length() -> float:
+    """Abramowicz-Jones fold length 2H, H = 0.99 t^(1/3) b^(2/3) [mm]."""
+    return 2.0 * 0.99 * T ** (1.0 / 3.0) * B ** (2.0 / 3.0)
+
+
 def mean_force(stroke, force, start: float = 10.0) -> float:
-    """Crush work over the stroke beyond ``start`` mm divided by that stroke (the first fold's peak
-    is left out as in the formulas' steady state)."""
+    """Crush work over the stroke beyond ``start`` mm divided by that stroke (start = fold_length():
+    the progressive folding the formulas describe, after the first fold has formed)."""
     sel = stroke >= start
     d, f = stroke[sel], force[sel]
     return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(d)) / (d[-1] - d[0]))
