@@ -1,10 +1,12 @@
 """Square steel tube (50 x 50 x 1.5 mm, 200 mm, elastic-perfectly plastic) crushed axially by a
-rigid mass (a *MAT_RIGID plate tied to the top edge, or a moving planar rigid wall; 250 kg at
-10 m/s) with single surface contact: mean crush
-force against Wierzbicki-Abramowicz 9.56 and Abramowicz-Jones 13.06 sigma0 t^(5/3) b^(1/3).
+rigid mass (a moving planar rigid wall, or a *MAT_RIGID plate tied to the top edge; 250 kg at
+10 m/s) with single surface contact: mean crush force against Wierzbicki-Abramowicz 9.56 and
+Abramowicz-Jones 13.06 sigma0 t^(5/3) b^(1/3).
 
-CPU test: tests/test_tube_crush.py (3.3 mm mesh); full 2.5 mm mesh on a GPU:
-``python benchmarks/tube_crush_check.py cuda``.
+``warpcrash run scenarios/tube_crush.py`` runs the default (200 mm); ``python
+scenarios/tube_crush.py [device] [h] [end]`` prints the crush force; the CPU test
+(tests/test_tube_crush.py) crushes a 100 mm tube by 64 mm, the full tube with its GPU checks is
+``python benchmarks/gpu_checks.py``.
 """
 import numpy as np
 
@@ -19,13 +21,13 @@ MASS = 250.0  # crushing mass [kg]: 12.5 kJ, several times the crush energy of 1
 
 
 def build(h: float = H, length: float = L, end_time: float = 10.0, speed: float = SPEED, mass: float = MASS,
-          impactor: str = "wall") -> ModelBuilder:
+          impactor: str = "wall", dent_depth: float = 20.0) -> ModelBuilder:
     """The tube meshed with square shells of about ``h`` mm, fixed at z = 0, crushed from z =
     ``length`` by ``mass`` at ``speed``: ``impactor`` 'wall' a moving planar rigid wall (a platen:
     the top edge free against it, friction 1, as in drop tests), 'rigid' a *MAT_RIGID plate
     (part 2, guided along z) with the tube's top edge tied to it (*CONSTRAINED_EXTRA_NODES: a
-    clamped end, stiffer first fold). A 0.1 mm dent 8 mm below the top (about half a fold)
-    triggers the first fold."""
+    clamped end, stiffer first fold). A 0.1 mm dent ``dent_depth`` mm below the top triggers the
+    first fold."""
     b = ModelBuilder()
     b.add_material_piecewise_linear_plasticity(1, 7.85e-6, 210.0, 0.3, sigy=SIGMA0, etan=0.0)
     b.add_section_shell(1, T, nip=5)
@@ -50,7 +52,7 @@ def build(h: float = H, length: float = L, end_time: float = 10.0, speed: float 
     pts[:, :, :2] = xy[None]
     pts[:, :, 2] = z[:, None]
     # trigger: 0.1 mm inward dent on two opposite faces near the top
-    dent = 0.1 * np.exp(-((z - (length - 8.0)) / 4.0) ** 2)
+    dent = 0.1 * np.exp(-((z - (length - dent_depth)) / 4.0) ** 2)
     on_x = np.isclose(np.abs(xy[:, 0]), B / 2)
     pts[:, on_x, 0] -= np.sign(xy[on_x, 0])[None] * dent[:, None]
     b.add_nodes(ids.ravel(), pts.reshape(-1, 3))
@@ -125,8 +127,8 @@ def fold_length() -> float:
 
 
 def mean_force(stroke, force, start: float = 10.0) -> float:
-    """Crush work over the stroke beyond ``start`` mm divided by that stroke (start = fold_length():
-    the progressive folding the formulas describe, after the first fold has formed)."""
+    """Crush work over the stroke beyond ``start`` mm divided by that stroke (10 mm: past the initial
+    buckling peak; over a short stroke the result depends on where the fold cycles start and end)."""
     sel = stroke >= start
     d, f = stroke[sel], force[sel]
     return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(d)) / (d[-1] - d[0]))

@@ -177,6 +177,9 @@ def test_block_rebounds_from_fixed_rigid_plate(device, tmp_path):
 def test_rigid_part_input_errors():
     b = wc.ModelBuilder()
     rigid_box(b, 1, 1, (1, 1, 1), (1.0, 1.0, 1.0), (0.0, 0.0, 0.0))
+    with pytest.raises(wc.InputError, match=r"without deformable elements needs a maximum time step"):
+        b.finalize("cpu")
+    b.controls.dt_max = 1e-3
     b.add_spc([1])
     with pytest.raises(wc.InputError, match=r"\*BOUNDARY_SPC: node 1 belongs to rigid body 'part 1'.*CON1/CON2"):
         b.finalize("cpu")
