@@ -113,3 +113,28 @@ def test_suspension_components_follow_their_laws(tmp_path, device):
     for k in "ABCD":
         err = np.abs(F[k][ok] - exact[k][ok]).max()
         assert err < 0.01 * np.abs(exact[k]).max(), (k, err)
+
+
+def test_discrete_scale_and_offset_preload(tmp_path):
+    """*ELEMENT_DISCRETE S and OFFSET: a 2 kN/mm spring with S = 1.5 and OFFSET = 10 mm pulls with
+    1.5 x 2 x 10 = 30 kN at t = 0 (a preloaded suspension spring); the deck round trip keeps both."""
+    import warpcrash as wc
+    from warpcrash.io.keyword import read, write
+
+    b = wc.ModelBuilder()
+    b.add_node(1, 0.0, 0.0, 0.0)
+    b.add_node(2, 0.0, 0.0, 500.0)
+    b.add_spc([1, 2])
+    b.add_material_spring_elastic(1, 2.0)
+    b.add_section_discrete(1)
+    b.add_part(1, 1, 1)
+    b.add_discrete(1, 1, 1, 2, scale=1.5, offset=10.0)
+    b.controls.end_time = 0.01
+    for m in (b.finalize("cpu"), None):
+        if m is None:
+            write(b, str(tmp_path / "d.k"))
+            m = read(str(tmp_path / "d.k")).finalize("cpu")
+        solver = wc.ExplicitSolver(m)
+        s = m.state()
+        solver.advance(s, 2)
+        assert abs(float(s.d_force.numpy()[0]) - 30.0) < 1e-4

@@ -92,6 +92,7 @@ class ModelBuilder:
         self._d_ids: list[int] = []
         self._d_part: list[int] = []
         self._d_nodes: list[tuple[int, int]] = []
+        self._d_opts: list[tuple[float, float]] = []  # (S force scale, OFFSET initial deflection)
         self._masses: list[tuple[int, int, float]] = []
         self.node_sets: dict[int, np.ndarray] = {}
         self.part_sets: dict[int, np.ndarray] = {}
@@ -449,11 +450,15 @@ class ModelBuilder:
             out[name] = eid + j
         return out
 
-    def add_discrete(self, eid: int, pid: int, n1: int, n2: int) -> None:
-        """*ELEMENT_DISCRETE between nodes n1 and n2."""
+    def add_discrete(self, eid: int, pid: int, n1: int, n2: int, scale: float = 1.0, offset: float = 0.0) -> None:
+        """*ELEMENT_DISCRETE between nodes n1 and n2; S ``scale`` multiplies the force, OFFSET
+        ``offset`` [mm] is an initial deflection (positive: tension at t = 0, a preload)."""
+        if scale == 0.0:
+            scale = 1.0  # LS-DYNA: S = 0 means 1
         self._d_ids.append(eid)
         self._d_part.append(pid)
         self._d_nodes.append((n1, n2))
+        self._d_opts.append((float(scale), float(offset)))
 
     def add_mass(self, eid: int, nid: int, mass: float) -> None:
         """*ELEMENT_MASS: lumped mass [kg] on a node."""
@@ -758,7 +763,11 @@ class ModelBuilder:
                 d_curve[k] = curve_idx(mat.curve, f"*MAT_SPRING_NONLINEAR_ELASTIC {part.mid}")
             else:
                 raise InputError(f"{what}: part {pid} has {mat.keyword} {part.mid}, not a spring/damper material")
-        d_len0 = np.linalg.norm(xyz[d_nodes[:, 1]] - xyz[d_nodes[:, 0]], axis=1).astype(np.float32) if nd else np.zeros(0, np.float32)
+        d_len0 = np.linalg.norm(xyz[d_nodes[:, 1]] - xyz[d_nodes[:, 0]], axis=1) if nd else np.zeros(0)
+        d_scale = np.asarray([o[0] for o in self._d_opts], np.float32) if nd else np.zeros(0, np.float32)
+        if nd:
+            d_len0 = d_len0 - np.asarray([o[1] for o in self._d_opts])  # OFFSET: deflection at t = 0
+        d_len0 = d_len0.astype(np.float32)
 
         # boundary conditions
         bc_mask = np.zeros(nn, np.int32)
@@ -1123,6 +1132,7 @@ class ModelBuilder:
             d_coef=arr(d_coef, float),
             d_curve=arr(d_curve, int),
             d_len0=arr(d_len0, float),
+            d_scale=arr(d_scale, float),
             gravity=self.gravity,
             gravity_curve=gcurve,
             dt_max_curve=lctm,

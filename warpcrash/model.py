@@ -137,7 +137,8 @@ class Model:
     d_kind: wp.array  # DISCRETE_SPRING_LINEAR / _CURVE / DAMPER
     d_coef: wp.array  # K [kN/mm] or C [kN ms/mm]
     d_curve: wp.array  # force-deflection curve index or -1
-    d_len0: wp.array  # initial length [mm]
+    d_len0: wp.array  # undeformed length [mm] (initial length minus OFFSET)
+    d_scale: wp.array  # S: force scale factor
     # loads
     gravity: tuple
     gravity_curve: int

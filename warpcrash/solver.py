@@ -73,7 +73,7 @@ class ExplicitSolver:
             wp.launch(
                 discrete_forces,
                 m.discrete_count,
-                inputs=[m.d_nodes, m.d_kind, m.d_coef, m.d_curve, m.d_len0, m.curves,
+                inputs=[m.d_nodes, m.d_kind, m.d_coef, m.d_curve, m.d_len0, m.d_scale, m.curves,
                         m.mass, s.x, s.v, s.dt, off["discrete"]],
                 outputs=[s.d_force, s.d_ie, s.f, s.elem_dt],
                 device=m.device,

@@ -559,8 +559,13 @@ def _element_discrete(c: Ctx) -> None:
     tr = c.tr
     for k, card in enumerate(c.cards):
         if card.text.strip():
-            v = c.ints(k, ["eid", "pid", "n1", "n2"], width=8)
-            c.r.b.add_discrete(v[0] + tr.off("elem"), v[1] + tr.off("part"), v[2] + tr.off("node"), v[3] + tr.off("node"))
+            eid, pid, n1, n2, vid, sf, pf, offset = c.mixed(k, [("eid", int, 8, 0), ("pid", int, 8, 0), ("n1", int, 8, 0),
+                                                                ("n2", int, 8, 0), ("vid", int, 8, 0), ("s", float, 16, 1.0),
+                                                                ("pf", int, 8, 0), ("offset", float, 16, 0.0)])
+            if vid:
+                raise InputError(f"{c.where(card)}: field 'vid' (orientation vector) is not supported yet")
+            c.r.b.add_discrete(eid + tr.off("elem"), pid + tr.off("part"), n1 + tr.off("node"), n2 + tr.off("node"),
+                               scale=sf, offset=offset)
 
 
 def _element_mass(c: Ctx) -> None:

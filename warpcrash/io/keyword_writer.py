@@ -141,8 +141,8 @@ def write(model, path: str) -> None:
         out += [_row(*r) for r in beam_rows]
     if b._d_ids:
         out.append("*ELEMENT_DISCRETE\n")
-        for e, p, (n1, n2) in zip(b._d_ids, b._d_part, b._d_nodes):
-            out.append(_row(int(e), int(p), int(n1), int(n2)))
+        for e, p, (n1, n2), (sf, off) in zip(b._d_ids, b._d_part, b._d_nodes, b._d_opts):
+            out.append(_row(int(e), int(p), int(n1), int(n2), 0, sf, 0, off))
     if b._masses:
         out.append("*ELEMENT_MASS\n")
         out += [_row(int(e), int(n), m) for e, n, m in b._masses]

@@ -31,6 +31,7 @@ def discrete_forces(
     d_coef: wp.array(dtype=float),
     d_curve: wp.array(dtype=int),
     d_len0: wp.array(dtype=float),
+    d_scale: wp.array(dtype=float),
     curves: CurveTable,
     mass: wp.array(dtype=float),
     x: wp.array(dtype=wp.vec3d),
@@ -54,7 +55,8 @@ def discrete_forces(
         nrm = dx / l
     ldot = wp.dot(wp.vec3(v[n2] - v[n1]), nrm)
     kind = d_kind[e]
-    coef = d_coef[e]
+    sc = d_scale[e]
+    coef = d_coef[e] * sc
     meff = effective_mass(mass[n1], mass[n2])
     F = float(0.0)
     dte = float(BIG_DT)
@@ -68,8 +70,8 @@ def discrete_forces(
         k = coef
         if kind == DISCRETE_SPRING_CURVE:
             cv = d_curve[e]
-            F = curve_value(curves, cv, defl)
-            k = wp.abs(curve_gradient(curves, cv, defl))
+            F = sc * curve_value(curves, cv, defl)
+            k = wp.abs(sc * curve_gradient(curves, cv, defl))
         else:
             F = coef * defl
         d_ie[e] = d_ie[e] + wp.float64(0.5 * (F + d_force[e]) * ldot * h)
