@@ -405,3 +405,20 @@ def test_translational_joint_slides_along_its_axis(device):
     assert abs(along / (0.5 * G * np.sin(th) * t * t) - 1.0) < 0.01
     assert np.linalg.norm(u - along * ax) < 1e-3
     assert 2.0 * np.linalg.norm(s.rb_quat.numpy()[0][:3]) < 1e-4  # rotation angle [rad]
+
+
+def test_joint_stiffness_keyword_round_trip(tmp_path):
+    """A joint stiffness written as *DEFINE_COORDINATE_SYSTEM + *CONSTRAINED_JOINT_STIFFNESS_GENERALIZED
+    (linear moment and damping curves about psi, symmetric stop angles) reads back to the same axis,
+    k, c, stop and stop stiffness."""
+    from warpcrash.io.keyword import read, write
+
+    b = turning_body(50.0, k_stop=500.0, stop=0.02, w0=0.05)
+    b.joint_stiffness[0]["c"] = 3.0
+    b.joint_stiffness[0]["axis"] = tuple(np.array([0.0, 0.6, 0.8]))
+    write(b, str(tmp_path / "j.k"))
+    b2 = read(str(tmp_path / "j.k"))
+    j1, j2 = b.joint_stiffness[0], b2.joint_stiffness[0]
+    assert np.allclose(j1["axis"], j2["axis"])
+    for key in ("k", "c", "stop", "k_stop", "pida", "pidb"):
+        assert np.isclose(j1[key], j2[key]), key

@@ -97,6 +97,7 @@ class DeckReader:
         self._hg_default = None
         self.control_shell: dict = {}
         self.control_contact: dict = {}
+        self.coordinate_systems: dict = {}
         self.wall_count = 0
         self._gravity = {}
 
@@ -797,6 +798,71 @@ def _constrained_spotweld(c: Ctx) -> None:
            n or 2.0, m or 2.0, tf or 1e20)
 
 
+def _define_coordinate_system(c: Ctx) -> None:
+    """*DEFINE_COORDINATE_SYSTEM: CID XO YO ZO XL YL ZL (origin, a point on the local x axis), card
+    2 XP YP ZP (a point in the local x-y plane). Kept as an orthonormal frame (rows x, y, z)."""
+    k0 = len(c.cards) - len(c.data_cards())
+    c.need(k0 + 2)
+    cid, xo, yo, zo, xl, yl, zl = c.floats(k0, ["cid", "xo", "yo", "zo", "xl", "yl", "zl"])
+    xp, yp, zp = c.floats(k0 + 1, ["xp", "yp", "zp"])
+    o = c.tr.point(np.array([xo, yo, zo]))
+    ex = c.tr.point(np.array([xl, yl, zl])) - o
+    ep = c.tr.point(np.array([xp, yp, zp])) - o
+    ez = np.cross(ex, ep)
+    if np.linalg.norm(ex) == 0.0 or np.linalg.norm(ez) == 0.0:
+        raise InputError(f"{c.where(c.cards[k0])}: the three points of coordinate system {int(cid)} are collinear")
+    ex, ez = ex / np.linalg.norm(ex), ez / np.linalg.norm(ez)
+    c.r.coordinate_systems[int(cid) + c.tr.off("set")] = np.stack([ex, np.cross(ez, ex), ez])
+
+
+def _joint_stiffness_generalized(c: Ctx) -> None:
+    """*CONSTRAINED_JOINT_STIFFNESS_GENERALIZED about one local axis of CIDA: card 1 JSID PIDA PIDB
+    CIDA CIDB JID; card 2 LCIDPH LCIDT LCIDPS DLCIDPH DLCIDT DLCIDPS (moment / damping curves: linear,
+    through the origin: their slopes are k and c); card 3 ESPH FMPH EST FMT ESPS FMPS (stop
+    stiffness, friction: 0); card 4 NSAPH PSAPH NSAT PSAT NSAPS PSAPS (stop angles, degrees,
+    symmetric). One of phi (x), theta (y), psi (z) may be used."""
+    c.need(4)
+    jsid, pida, pidb, cida, cidb, jid = c.ints(0, ["jsid", "pida", "pidb", "cida", "cidb", "jid"])
+    lc = c.ints(1, ["lcidph", "lcidt", "lcidps", "dlcidph", "dlcidt", "dlcidps"])
+    es = c.floats(2, ["esph", "fmph", "est", "fmt", "esps", "fmps"])
+    sa = c.floats(3, ["nsaph", "psaph", "nsat", "psat", "nsaps", "psaps"])
+    used = [k for k in range(3) if lc[k] or lc[k + 3]]
+    if len(used) != 1:
+        raise InputError(f"{c.where(c.cards[1])}: exactly one of phi, theta, psi may carry curves (got {len(used)})")
+    k = used[0]
+    if es[2 * k + 1]:
+        raise InputError(f"{c.where(c.cards[2])}: joint friction moment is not supported yet")
+    neg, pos = sa[2 * k], sa[2 * k + 1]
+    if neg and pos and abs(abs(neg) - abs(pos)) > 1e-9 * abs(pos):
+        raise InputError(f"{c.where(c.cards[3])}: stop angles must be symmetric (NSA = -PSA)")
+    stop = np.radians(max(abs(neg), abs(pos)))
+    b = c.r.b
+
+    def slope(lcid, what):
+        if not lcid:
+            return 0.0
+        key = lcid + c.tr.off("curve")
+        if key not in b.curves:
+            raise InputError(f"{c.where(c.cards[1])}: {what} curve {lcid} is not defined")
+        x, y = b.curves[key]
+        sl = np.polyfit(x, y, 1) if len(x) > 1 else (0.0, y[0])
+        if abs(sl[1]) > 1e-9 * max(abs(y).max(), 1e-30) or np.abs(np.polyval(sl, x) - y).max() > 1e-6 * max(abs(y).max(), 1e-30):
+            raise InputError(f"{c.where(c.cards[1])}: {what} curve {lcid} must be linear through the origin")
+        return float(sl[0])
+
+    def apply():
+        if cida + c.tr.off("set") not in c.r.coordinate_systems:
+            raise InputError(f"{c.where(c.cards[0])}: coordinate system CIDA {cida} is not defined (*DEFINE_COORDINATE_SYSTEM)")
+        axis = c.r.coordinate_systems[cida + c.tr.off("set")][k]
+        opts = dict(k=slope(lc[k], "moment"), c=slope(lc[k + 3], "damping"), stop=stop, k_stop=es[2 * k])
+        try:
+            b.add_joint_stiffness(jsid, pida + c.tr.off("part"), pidb + c.tr.off("part"), axis, **opts)
+        except InputError as err:
+            raise InputError(f"{c.where(c.cards[0])}: {err}") from None
+
+    c.r._deferred.append(apply)
+
+
 def _set_shell_list(c: Ctx) -> None:
     k0 = len(c.cards) - len(c.data_cards())
     c.need(k0 + 1)
@@ -1235,6 +1301,8 @@ HANDLERS = {
     "CONSTRAINED_JOINT_REVOLUTE": _constrained_joint,
     "CONSTRAINED_JOINT_TRANSLATIONAL": _constrained_joint,
     "CONSTRAINED_SPOTWELD": _constrained_spotweld,
+    "CONSTRAINED_JOINT_STIFFNESS_GENERALIZED": _joint_stiffness_generalized,
+    "DEFINE_COORDINATE_SYSTEM": _define_coordinate_system,
     "SET_SHELL_LIST": _set_shell_list,
     "SET_SHELL": _set_shell_list,
     "LOAD_SHELL_SET": _load_shell,

@@ -200,8 +200,27 @@ def write(model, path: str) -> None:
                 _row(*(j["nodes"] + [0] * (6 - len(j["nodes"]))), j["rps"], 0.0)]
     for w in b.spotwelds:
         out += ["*CONSTRAINED_SPOTWELD_ID\n", _row(w["wid"]), _row(w["n1"], w["n2"], w["sn"], w["ss"], w["n"], w["m"], w["tf"])]
-    if b.joint_stiffness:
-        out.append("$ warpcrash joint stiffnesses (builder add_joint_stiffness) have no keyword here yet; not written\n")
+    for js in b.joint_stiffness:
+        # a coordinate system with its z axis on the joint axis; linear moment / damping curves about psi
+        a = np.asarray(js["axis"], float)
+        ex = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+        ex /= np.linalg.norm(ex)
+        ey = np.cross(a, ex)
+        cid = set_id[0]
+        set_id[0] += 1
+        out += ["*DEFINE_COORDINATE_SYSTEM\n", _row(cid, 0.0, 0.0, 0.0, *ex), _row(*ey)]
+        lcs = []
+        for val in (js["k"], js["c"]):
+            if val:
+                lcs.append(free_curve[0])
+                out += ["*DEFINE_CURVE\n", _row(free_curve[0], 0, 1.0, 1.0), _row(-1.0, -val), _row(1.0, val)]
+                free_curve[0] += 1
+            else:
+                lcs.append(0)
+        deg = float(np.degrees(js["stop"]))
+        out += ["*CONSTRAINED_JOINT_STIFFNESS_GENERALIZED\n", _row(js["sid"], js["pida"], js["pidb"], cid, cid, 0),
+                _row(0, 0, lcs[0], 0, 0, lcs[1]), _row(0.0, 0.0, 0.0, 0.0, js["k_stop"], 0.0),
+                _row(0.0, 0.0, 0.0, 0.0, -deg, deg)]
     for shells, parts, lcid, scale in b._pressures:
         if shells is None:
             shells = np.concatenate([np.asarray(e)[np.isin(pp, parts)] for e, pp in zip(b._sh_ids, b._sh_part)])
