@@ -32,7 +32,7 @@ def build(h: float = H, length: float = L, end_time: float = 10.0, speed: float 
     b.add_material_piecewise_linear_plasticity(1, 7.85e-6, 210.0, 0.3, sigy=SIGMA0, etan=0.0)
     b.add_section_shell(1, T, nip=5)
     b.add_hourglass(1, 4, 0.05)
-    b.add_part(1, 1, 1, title="tube")
+    b.add_part(1, 1, 1, hgid=1, title="tube")
     per_side = int(round(B / h))
     h = B / per_side
     nz = int(round(length / h))

@@ -15,13 +15,14 @@ def test_square_tube_crush_force_and_folds(device):
     250 kg platen (moving rigid wall) at 10 m/s, single surface contact mu 0.2:
     - the mean force over the stroke past the initial buckling peak (from 10 mm) lies between
       0.9 x Wierzbicki-Abramowicz (9.56 sigma0 t^5/3 b^1/3 = 20.8 kN) and 1.1 x Abramowicz-Jones
-      (13.06 ... = 28.4 kN), the issue's band (measured 21.6 kN = 0.76 AJ = 1.04 WA);
+      (13.06 ... = 28.4 kN), the issue's band (measured 23.4 kN = 0.82 AJ = 1.13 WA; beyond one
+      fold length 2H = 31 mm, the progressive folds alone: 27.2 kN = 0.96 AJ);
     - folds form progressively: at least 2 force peaks over 60 mm;
     - no mesh edge passes through a wall of the tube at the end (geometric check);
     - energy: the platen's loss equals the tube's internal + hourglass + sliding energy (ratio 1 within 1%).
-    Over 64 mm (two fold cycles) the mean depends on the first fold: with the dent 8 mm below the top
-    it was 0.69 AJ, with the top tied to a rigid plate 0.79 AJ (dent 20) and 1.22 AJ (dent 8): see
-    the issue note. The full 200 mm tube (4-5 folds) belongs on the GPU (benchmarks/gpu_checks.py)."""
+    Over 64 mm (two fold cycles) the mean depends on the first fold, which forms softly (12-20 kN)
+    with the top edge sliding on the platen; other set-ups are in the issue note. The full 200 mm
+    tube (4-5 folds) belongs on the GPU (benchmarks/gpu_checks.py)."""
     b = tube_crush.build(h=2.5, length=100.0, end_time=6.6, impactor="wall", dent_depth=20.0)
     model = b.finalize(device)
     d, F, solver, s = tube_crush.crush_history(model, 6.6, every=25)
