@@ -863,11 +863,16 @@ def _joint_stiffness_generalized(c: Ctx) -> None:
     c.r._deferred.append(apply)
 
 
-def _set_shell_list(c: Ctx) -> None:
+def _set_list(c: Ctx, add, id_kind: str) -> None:
+    """*SET_<kind>_LIST: SID, then ids 8 to a card (offset by the include's ``id_kind`` offset)."""
     k0 = len(c.cards) - len(c.data_cards())
     c.need(k0 + 1)
     sid = c.ints(k0, ["sid"])[0] + c.tr.off("set")
-    c.r.b.add_shell_set(sid, _id_list(c, k0 + 1, c.tr.off("elem")))
+    add(sid, _id_list(c, k0 + 1, c.tr.off(id_kind)))
+
+
+def _set_shell_list(c: Ctx) -> None:
+    _set_list(c, c.r.b.add_shell_set, "elem")
 
 
 def _load_shell(c: Ctx) -> None:
@@ -887,17 +892,11 @@ def _load_shell(c: Ctx) -> None:
 
 
 def _set_node_list(c: Ctx) -> None:
-    k0 = len(c.cards) - len(c.data_cards())
-    c.need(k0 + 1)
-    sid = c.ints(k0, ["sid"])[0] + c.tr.off("set")
-    c.r.b.add_node_set(sid, _id_list(c, k0 + 1, c.tr.off("node")))
+    _set_list(c, c.r.b.add_node_set, "node")
 
 
 def _set_part_list(c: Ctx) -> None:
-    k0 = len(c.cards) - len(c.data_cards())
-    c.need(k0 + 1)
-    sid = c.ints(k0, ["sid"])[0] + c.tr.off("set")
-    c.r.b.add_part_set(sid, _id_list(c, k0 + 1, c.tr.off("part")))
+    _set_list(c, c.r.b.add_part_set, "part")
 
 
 def _nodes_ref(c: Ctx, idval: int, is_set: bool):
