@@ -422,3 +422,29 @@ def test_joint_stiffness_keyword_round_trip(tmp_path):
     assert np.allclose(j1["axis"], j2["axis"])
     for key in ("k", "c", "stop", "k_stop", "pida", "pidb"):
         assert np.isclose(j1[key], j2[key]), key
+
+
+def test_prescribed_rigid_motion_drives_a_body(tmp_path, device):
+    """*BOUNDARY_PRESCRIBED_MOTION_RIGID: a rigid block driven at vx = 2 mm/ms (DOF 1) and spun at
+    0.1 rad/ms about z (DOF 7) moves so (to float32 curve precision); the reaction work equals the body's kinetic
+    energy (energy ratio 1 within 1e-3); the deck round trip keeps it."""
+    from warpcrash.io.keyword import read, write
+
+    b = wc.ModelBuilder()
+    rigid_box(b, 1, 1, (1, 1, 1), (10.0, 10.0, 10.0), (-5.0, -5.0, -5.0))
+    lc1 = b.add_curve(1, [0.0, 1.0, 100.0], [0.0, 2.0, 2.0])
+    lc2 = b.add_curve(2, [0.0, 1.0, 100.0], [0.0, 0.1, 0.1])
+    b.add_prescribed_rigid_velocity(1, 1, lc1)
+    b.add_prescribed_rigid_velocity(1, 7, lc2)
+    b.controls.dt_max = 0.002
+    b.controls.end_time = 3.0
+    b.controls.glstat_dt = 0.1
+    write(b, str(tmp_path / "p.k"))
+    for m in (b.finalize(device), read(str(tmp_path / "p.k")).finalize(device)):
+        res = wc.simulate(m, str(tmp_path / "out"))
+        s = res.state
+        t = float(s.time.numpy()[0])
+        assert abs(s.rb_vel.numpy()[0, 0] - 2.0) < 1e-6 and abs(s.rb_omega.numpy()[0, 2] - 0.1) < 1e-7  # float32 curves
+        assert abs(s.rb_com.numpy()[0, 0] - (2.0 * (t - 1.0) + 1.0)) < 2e-3  # ramp over the first ms
+        names, g = read_csv(str(tmp_path / "out" / "glstat.csv"))
+        assert np.all(np.abs(g[2:, names.index("energy_ratio")] - 1.0) < 1e-3)

@@ -107,6 +107,7 @@ class ModelBuilder:
         self.history_nodes: list[int] = []
         self.rigid_merges: list[tuple[int, int]] = []  # *CONSTRAINED_RIGID_BODIES (master, slave part)
         self.rigid_mass_targets: dict[int, float] = {}  # rigid part -> mass [kg] (density scaled)
+        self.rigid_motion: list[tuple[int, int, int, float]] = []  # prescribed rigid-body velocities
         self.nodal_rigid_bodies: list[tuple[int, np.ndarray]] = []  # *CONSTRAINED_NODAL_RIGID_BODY
         self.extra_nodes: list[tuple[int, np.ndarray]] = []  # *CONSTRAINED_EXTRA_NODES (part, nodes)
         self.joints: list[dict] = []  # *CONSTRAINED_JOINT_*
@@ -488,6 +489,14 @@ class ModelBuilder:
         if dof not in (1, 2, 3):
             raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION: DOF {dof} not supported (1, 2, 3)")
         self._pv.append(PrescribedVelocity(self._nodes_of(nodes, "*BOUNDARY_PRESCRIBED_MOTION"), dof, lcid, scale))
+
+    def add_prescribed_rigid_velocity(self, pid: int, dof: int, lcid: int, scale: float = 1.0) -> None:
+        """*BOUNDARY_PRESCRIBED_MOTION_RIGID with VAD = 0: the rigid body of part ``pid`` gets the
+        velocity scale * curve(t) in DOF 1/2/3 (translation x/y/z of its centre) or 5/6/7 (rotation
+        about global x/y/z)."""
+        if dof not in (1, 2, 3, 5, 6, 7):
+            raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID part {pid}: DOF {dof} not supported (1-3, 5-7)")
+        self.rigid_motion.append((int(pid), int(dof), lcid, float(scale)))
 
     def set_initial_velocity(self, nodes, velocity, omega=None, center=None) -> None:
         """*INITIAL_VELOCITY(_GENERATION): v = v_t + omega x (x - center) [mm/ms, rad/ms]."""
@@ -1062,7 +1071,8 @@ class ModelBuilder:
         from . import rigid as rigid_mod
 
         rbs = rigid_mod.build(self, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_part, sh_nodes,
-                              sh_part, sh_t, bm_nodes, bm_part, part_area, node_index)
+                              sh_part, sh_t, bm_nodes, bm_part, part_area, node_index,
+                              lambda lc: curve_idx(lc, "*BOUNDARY_PRESCRIBED_MOTION_RIGID"))
         if rbs is not None:
             on_rb = rbs.node_body >= 0
             bad = np.nonzero(on_rb & (bc_mask != 0))[0]

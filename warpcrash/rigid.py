@@ -34,6 +34,8 @@ class RigidBodies:
     inertia: np.ndarray  # (nb, 3, 3) about the centre, world = body frame at t = 0
     con: np.ndarray  # constraint bits: 0-2 translation, 3-5 rotation (global)
     node_body: np.ndarray  # (nn,) body index or -1
+    pm_curve: np.ndarray  # (nb, 6) prescribed velocity curve index per dof (x y z rx ry rz) or -1
+    pm_scale: np.ndarray  # (nb, 6)
     v0: np.ndarray  # (nb, 3)
     omega0: np.ndarray  # (nb, 3)
     chunk_body: np.ndarray
@@ -62,7 +64,7 @@ def _accumulate(m, c, I, w, pts):
 
 
 def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_part, sh_nodes, sh_part, sh_t,
-          bm_nodes, bm_part, part_area, node_index) -> RigidBodies | None:
+          bm_nodes, bm_part, part_area, node_index, curve_index=None) -> RigidBodies | None:
     """Bodies of builder ``b`` (ModelBuilder) from its finalized element tables; None if none."""
     nn = len(node_ids)
     rigid_parts = [int(p) for p in part_ids if b.materials[b.parts[int(p)].mid].law == 20]
@@ -199,6 +201,15 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
     for r in roots:
         prm = b.materials[b.parts[r].mid].params
         con[body_of_part[r]] = _con_bits(prm.get("con1", 0), prm.get("con2", 0))
+    # prescribed velocities (*BOUNDARY_PRESCRIBED_MOTION_RIGID)
+    pm_curve = np.full((nbody, 6), -1, np.int64)
+    pm_scale = np.zeros((nbody, 6))
+    for pid, dof, lcid, scale in b.rigid_motion:
+        if pid not in body_of_part:
+            raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID: part {pid} is not a *MAT_RIGID part")
+        k = dof - 1 if dof <= 3 else dof - 2
+        pm_curve[body_of_part[pid], k] = curve_index(lcid)
+        pm_scale[body_of_part[pid], k] = scale
     # initial velocity: least-squares rigid fit of the nodes' velocities
     v_b = np.zeros((nbody, 3))
     w_b = np.zeros((nbody, 3))
@@ -227,7 +238,7 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
             cn.extend(part.tolist())
         bcc.append(len(cb) - bcs[-1])
     return RigidBodies(labels=labels, first_part=first_part, mass=m, com=com, inertia=inertia, con=con,
-                       node_body=node_body, v0=v_b, omega0=w_b, chunk_body=np.asarray(cb), chunk_start=np.asarray(cs),
+                       node_body=node_body, pm_curve=pm_curve, pm_scale=pm_scale, v0=v_b, omega0=w_b, chunk_body=np.asarray(cb), chunk_start=np.asarray(cs),
                        chunk_count=np.asarray(cc), chunk_nodes=np.asarray(cn), body_chunk_start=np.asarray(bcs),
                        body_chunk_count=np.asarray(bcc))
 

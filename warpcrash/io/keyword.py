@@ -919,9 +919,8 @@ def _boundary_spc(c: Ctx) -> None:
 
 
 def _prescribed_motion(c: Ctx) -> None:
-    if c.name.endswith("_RIGID"):
-        c.r.unsupported.setdefault("*" + c.name, []).append(f"{os.path.basename(c.path)}:{c.line}")
-        return
+    """*BOUNDARY_PRESCRIBED_MOTION_NODE / _SET / _RIGID (VAD 0: velocity; rigid: DOF 1-3, 5-7)."""
+    is_rigid = c.name.endswith("_RIGID")
     is_set = c.name.endswith("_SET")
     k0 = 1 if c.option == "ID" else 0
     for k in range(k0, len(c.cards)):
@@ -931,6 +930,10 @@ def _prescribed_motion(c: Ctx) -> None:
         sf = c.floats(k, ["id", "dof", "vad", "lcid", "sf"], [0, 0, 0, 0, 1.0])[4]
         if vad != 0:
             raise InputError(f"{c.where(c.cards[k])}: VAD {vad} is not supported yet (0: velocity)")
+        if is_rigid:
+            c.r._deferred.append(lambda pid=nid + c.tr.off("part"), dof=dof, lc=lcid + c.tr.off("curve"), sf=sf, k=k: _guard(
+                c, c.cards[k], c.r.b.add_prescribed_rigid_velocity, pid, dof, lc, sf))
+            continue
         if dof not in (1, 2, 3):
             raise InputError(f"{c.where(c.cards[k])}: DOF {dof} is not supported yet (1, 2, 3)")
         ref = _nodes_ref(c, nid, is_set)

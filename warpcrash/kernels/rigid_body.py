@@ -8,8 +8,8 @@ Per cycle, after the forces and the time step:
                         L^{n+1/2} = L + dt_avg T (exactly conserved without torque); orientation
                         q^{n+1} = exp(dt omega) q^n with omega from L at the mid-step attitude
                         (implicit midpoint, fixed-point iterations: Simo & Wong 1991 style);
-                        constraints CON1 / CON2 zero global velocity components (their
-                        reactions count as external work); c^{n+1} = c + dt v_c.
+                        constraints CON1 / CON2 zero global velocity components,
+                        prescribed motion sets them (reactions count as external work); c^{n+1} = c + dt v_c.
 The node update then places every node of a body at c^{n+1} + R^{n+1} r_i (no drift) with
 v_i = (x^{n+1} - x^n) / dt.
 """
@@ -30,6 +30,8 @@ class RigidBodyTable:
     inertia: wp.array(dtype=wp.mat33d)
     inertia_inv: wp.array(dtype=wp.mat33d)
     con: wp.array(dtype=int)
+    pm_curve: wp.array2d(dtype=int)  # prescribed velocity curve per dof (x y z rx ry rz) or -1
+    pm_scale: wp.array2d(dtype=float)
     chunk_body: wp.array(dtype=int)
     chunk_start: wp.array(dtype=int)
     chunk_count: wp.array(dtype=int)
@@ -105,15 +107,13 @@ def rigid_body_update(rb: RigidBodyTable, partial_f: wp.array(dtype=wp.vec3d), p
     vo = vel[b]
     vn = vo + (F + fg) * (ha / M)
     v_free = vn
+    t_half = float(time[0] - wp.float64(0.5) * h1)
     for a in range(3):
         if (con >> a) & 1 != 0:
             vn[a] = wp.float64(0.0)
-    # external work (trapezoidal): gravity and the translational constraint reaction
-    fx = fg
-    if ha > wp.float64(0.0):
-        fx = fx + (vn - v_free) * (M / ha)
-    ext_work[b] = ext_work[b] + ext_pending[b] + wp.dot(fx, vo) * (wp.float64(0.5) * h0)
-    ext_pending[b] = wp.dot(fx, vn) * (wp.float64(0.5) * h1)
+        cv = rb.pm_curve[b, a]
+        if cv >= 0:
+            vn[a] = wp.float64(rb.pm_scale[b, a] * curve_value(curves, cv, t_half))
     # rotation: L^{n+1/2}, omega at the mid-step attitude, q^{n+1}
     q = quat[b]
     wo = omega[b]
@@ -124,13 +124,30 @@ def rigid_body_update(rb: RigidBodyTable, partial_f: wp.array(dtype=wp.vec3d), p
     for it in range(4):
         qm = wp.normalize(quat_exp(w, wp.float64(0.5) * h1) * q)
         w = body_omega(qm, Iinv, L)
-    if (con >> 3) & 7 != 0:
-        # rotation constraints: zero the fixed global components; L follows (the reaction torque)
+    prescribed = int(0)
+    for a in range(3):
+        if rb.pm_curve[b, 3 + a] >= 0:
+            prescribed = 1
+    if (con >> 3) & 7 != 0 or prescribed != 0:
+        # rotation constraints / prescribed spin: set the global components; L follows (the
+        # difference is the reaction torque)
         for a in range(3):
             if (con >> (3 + a)) & 1 != 0:
                 w[a] = wp.float64(0.0)
+            cv = rb.pm_curve[b, 3 + a]
+            if cv >= 0:
+                w[a] = wp.float64(rb.pm_scale[b, 3 + a] * curve_value(curves, cv, t_half))
         qm = wp.normalize(quat_exp(w, wp.float64(0.5) * h1) * q)
         L = wp.quat_rotate(qm, rb.inertia[b] * wp.quat_rotate_inv(qm, w))
+    # external work (trapezoidal): gravity, the constraint / prescribed-motion reactions (force and
+    # torque)
+    fx = fg
+    tr = wp.vec3d()
+    if ha > wp.float64(0.0):
+        fx = fx + (vn - v_free) * (M / ha)
+        tr = (L - (Lo + T * ha)) / ha
+    ext_work[b] = ext_work[b] + ext_pending[b] + (wp.dot(fx, vo) + wp.dot(tr, wo)) * (wp.float64(0.5) * h0)
+    ext_pending[b] = (wp.dot(fx, vn) + wp.dot(tr, w)) * (wp.float64(0.5) * h1)
     ke[b] = wp.float64(0.5) * (M * wp.dot(vo, vn) + wp.float64(0.5) * (wp.dot(wo, Lo) + wp.dot(w, L)))
     quat[b] = wp.normalize(quat_exp(w, h1) * q)
     ang_mom[b] = L
