@@ -21,7 +21,8 @@ def test_square_tube_crush_force_and_folds(device):
     - no mesh edge passes through a wall of the tube at the end (geometric check);
     - energy: the platen's loss equals the tube's internal + hourglass + sliding energy (ratio 1 within 1%).
     Over 64 mm (two fold cycles) the mean depends on the first fold, which forms softly (12-20 kN)
-    with the top edge sliding on the platen; other set-ups are in the issue note. The full 200 mm
+    with the top edge sliding on the platen; other set-ups are in the issue note. The mesh is not
+    converged: 1.67 mm shells gave 0.90 AJ (and 1.12 AJ beyond 2H). The full 200 mm
     tube (4-5 folds) belongs on the GPU (benchmarks/gpu_checks.py)."""
     b = tube_crush.build(h=2.5, length=100.0, end_time=6.6, impactor="wall", dent_depth=20.0)
     model = b.finalize(device)
