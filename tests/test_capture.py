@@ -1,0 +1,52 @@
+"""The cycle as a captured graph (Warp records and replays it on the CPU too): a captured run and
+an uncaptured run of the same model give the same energies (issue 8: 1e-6), for every stage that
+now exists: contact with its broad-phase rebuilds between graph blocks, rigid bodies, penalty
+joints, joint stiffness, moving walls, pressure, spotwelds."""
+import numpy as np
+import pytest
+
+import warpcrash as wc
+from test_barriers import point_mass
+from test_contact import block_on_plate
+from test_rigid import pendulum, turning_body
+from warpcrash.io.results import energy_snapshot
+
+
+def wall_weld_pressure():
+    b = wc.ModelBuilder()
+    b.add_node(1, 0.0, 0.0, 0.0)
+    b.add_node(2, 0.0, 0.0, 1.0)
+    b.add_spc([1])
+    b.add_mass(2, 2, 0.01)
+    b.add_spotweld(1, 1, 2, sn=0.5)
+    point_mass(b, 3, (0.0, 20.0, 5.0), (0.0, 0.0, 0.0))
+    b.add_rigid_wall(1, (0.0, 0.0, 20.0), (0.0, 0.0, -1.0), nodes=[3], mass=1.0, velocity=5.0)
+    b.add_material_elastic(4, 7.85e-6, 210.0, 0.3)
+    b.add_section_shell(4, 1.0, nip=3)
+    b.add_part(4, 4, 4)
+    b.add_nodes([10, 11, 12, 13], [[0, 50, 0], [10, 50, 0], [10, 60, 0], [0, 60, 0]])
+    b.add_shells([1], 4, [[10, 11, 12, 13]])
+    b.add_spc([10, 11])
+    b.add_shell_pressure(parts=[4], lcid=b.add_curve(1, [0.0, 1.0], [0.0, 1e-4]))
+    lc = b.add_curve(2, [0.0, 10.0], [0.0, 10.0])
+    b.add_nodal_load([2], 3, lc)
+    return b
+
+
+@pytest.mark.parametrize("name", ["contact", "rigid_joint", "joint_stiffness", "wall_weld_pressure"])
+def test_captured_run_equals_uncaptured(name, device):
+    build = {"contact": lambda: block_on_plate(mu=0.3, v0=2.0)[0], "rigid_joint": lambda: pendulum(5.0, 25.0),
+             "joint_stiffness": lambda: turning_body(50.0, k_stop=500.0, stop=0.02, w0=0.05),
+             "wall_weld_pressure": wall_weld_pressure}[name]
+    out = []
+    for graph in (False, True):
+        m = build().finalize(device)
+        solver = wc.ExplicitSolver(m)
+        s = m.state()
+        solver.advance(s, 3000, use_graph=graph)
+        e = energy_snapshot(m, s)
+        out.append(np.array([e.kinetic, e.internal, e.sliding, e.total, e.external_work]))
+        if name == "wall_weld_pressure":
+            assert int(s.weld_failed.numpy()[0]) == 1  # the weld broke within the run
+    assert np.abs(out[0]).max() > 0.0
+    assert np.abs(out[0] - out[1]).max() <= 1e-6 * np.abs(out[0]).max()
