@@ -11,6 +11,7 @@ swforc.csv  time, weld_id, normal, shear, failed, fail_time  (*CONSTRAINED_SPOTW
             once failed, normal and shear are the forces at failure)
 deforc.csv  time, element_id, force                          (discrete elements, tension positive)
 jntforc.csv time, joint_id, fx fy fz                         (penalty joint force, summed over its pairs)
+mass_report.txt  masses per part and rigid body, total, centre of gravity (at the start)
 
 Energies are read back and summed on the host (float64) only at output frames; the cycle never
 waits for them. Energies refer to t^n (the last force evaluation); nodout positions to t^{n+1}.
@@ -136,6 +137,10 @@ class ResultWriter:
         self.last: EnergySnapshot | None = None
         self.rows = 0
         self._files = {}
+        from .mass_report import format_mass_report, mass_report
+
+        with open(os.path.join(out_dir, "mass_report.txt"), "w") as fh:  # as d3hsp's mass summary
+            fh.write(format_mass_report(mass_report(model), dict(zip(map(int, model.part_ids), model.part_titles))))
         self._glstat = self._open(
             "glstat.csv",
             [f"time[{t}]", f"dt[{t}]", f"kinetic[{e}]", f"internal[{e}]", f"hourglass[{e}]", f"damping[{e}]",
