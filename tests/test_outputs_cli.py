@@ -107,3 +107,21 @@ def test_no_recompilation_after_warmup(tmp_path, device):
     b.set_gravity(0.0, 0.0, -9.81e-3)
     wc.simulate(b.finalize(device), str(tmp_path / "b"))
     assert entries() == before
+
+
+def test_cli_mass_report(tmp_path, capsys):
+    """`warpcrash mass DECK --axles XF XR` prints the masses, centre of gravity and axle loads."""
+    from warpcrash.cli import main
+    from warpcrash.io.keyword import write
+
+    b = wc.ModelBuilder()
+    b.add_node(1, 0.0, 0.0, 0.0)
+    b.add_node(2, -1000.0, 0.0, 0.0)
+    b.add_mass(1, 1, 300.0)
+    b.add_mass(2, 2, 100.0)
+    b.controls.dt_max = 1e-3
+    write(b, str(tmp_path / "m.k"))
+    assert main(["mass", str(tmp_path / "m.k"), "--axles", "0", "-1000"]) == 0
+    text = capsys.readouterr().out
+    assert "total mass 400.0000 kg" in text and "centre of gravity (-250.00" in text
+    assert "front 2.943 kN, rear 0.981 kN" in text  # 400 kg g split 3:1

@@ -1,4 +1,5 @@
-"""Command line: ``warpcrash run TARGET [--device cpu|cuda] [--end-time MS] [--out DIR]``.
+"""Command line: ``warpcrash run TARGET [--device cpu|cuda] [--end-time MS] [--out DIR]``,
+``warpcrash mass TARGET [--axles XF XR]``, ``view``, ``report``.
 
 TARGET is a scenario script (Python, defines ``build() -> ModelBuilder``) or an LS-DYNA keyword
 deck (read by :mod:`warpcrash.io.keyword`, never executed). Input errors are
@@ -29,7 +30,6 @@ def cmd_run(args) -> int:
     import warp as wp
 
     wp.config.quiet = True
-    from .builder import ModelBuilder
     from .errors import InputError, SimulationError
     from .run import simulate
 
@@ -37,23 +37,9 @@ def cmd_run(args) -> int:
     if not os.path.isfile(target):
         print(f"warpcrash: no such file: {target}", file=sys.stderr)
         return 2
-    ext = os.path.splitext(target)[1].lower()
     out = args.out or os.path.join("out", os.path.splitext(os.path.basename(target))[0])
     try:
-        if ext in (".k", ".key", ".dyn"):
-            from .io.keyword import DeckReader
-
-            reader = DeckReader(strict=args.strict)
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                built = reader.read(target)
-            for w in reader.warnings:
-                print(f"warpcrash: warning: {w}", file=sys.stderr)
-        else:
-            mod = _load_scenario(target)
-            built = mod.build()
-        if not isinstance(built, ModelBuilder):
-            raise InputError(f"{target}: build() must return a ModelBuilder, got {type(built).__name__}")
+        built = _load_target(target, args.strict)
         if args.end_time is not None:
             built.controls.end_time = args.end_time
         device = args.device
@@ -82,6 +68,49 @@ def cmd_run(args) -> int:
         print(f"warpcrash: {res.summary['message']} (results so far in {out})", file=sys.stderr)
         return 3
     print(f"results in {out}")
+    return 0
+
+
+def _load_target(target: str, strict: bool):
+    """ModelBuilder of a keyword deck (warnings printed) or of a scenario script's build()."""
+    from .builder import ModelBuilder
+    from .errors import InputError
+
+    ext = os.path.splitext(target)[1].lower()
+    if ext in (".k", ".key", ".dyn"):
+        from .io.keyword import DeckReader
+
+        reader = DeckReader(strict=strict)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            built = reader.read(target)
+        for w in reader.warnings:
+            print(f"warpcrash: warning: {w}", file=sys.stderr)
+    else:
+        built = _load_scenario(target).build()
+    if not isinstance(built, ModelBuilder):
+        raise InputError(f"{target}: build() must return a ModelBuilder, got {type(built).__name__}")
+    return built
+
+
+def cmd_mass(args) -> int:
+    """Print the mass report of a deck or scenario (no run)."""
+    import warp as wp
+
+    wp.config.quiet = True
+    from .errors import InputError
+    from .io.mass_report import format_mass_report, mass_report
+
+    if not os.path.isfile(args.target):
+        print(f"warpcrash: no such file: {args.target}", file=sys.stderr)
+        return 2
+    try:
+        model = _load_target(args.target, False).finalize("cpu")
+    except InputError as e:
+        print(f"warpcrash: input error: {e}", file=sys.stderr)
+        return 2
+    rep = mass_report(model, tuple(args.axles) if args.axles else None)
+    print(format_mass_report(rep, dict(zip(map(int, model.part_ids), model.part_titles))), end="")
     return 0
 
 
@@ -124,6 +153,10 @@ def main(argv=None) -> int:
     r.add_argument("--usd", default=None, metavar="FILE.usd", help="export replay frames as a USD stage")
     r.add_argument("--frames", type=int, default=50, help="replay frames over the run (default 50)")
     r.set_defaults(func=cmd_run)
+    ms = sub.add_parser("mass", help="mass report of a deck or scenario: parts, rigid bodies, CG, axle loads")
+    ms.add_argument("target")
+    ms.add_argument("--axles", type=float, nargs=2, metavar=("X_FRONT", "X_REAR"), help="axle x positions [mm]")
+    ms.set_defaults(func=cmd_mass)
     v = sub.add_parser("view", help="open a replay (.rrd or run folder) in the rerun viewer")
     v.add_argument("target")
     v.add_argument("--web", action="store_true", help="web viewer instead of the native one")
