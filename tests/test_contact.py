@@ -256,3 +256,26 @@ def test_two_runs_give_identical_glstat_and_rcforc(tmp_path):
     assert out[0] == out[1]
     _, rc = read_csv(str(tmp_path / "0" / "rcforc.csv"))
     assert np.allclose(rc[rc[:, 5] == 1, 2:5], -rc[rc[:, 5] == 2, 2:5])  # both sides reported
+
+
+def test_beam_nodes_are_single_surface_slaves(device):
+    """A beam (tube, d = 10 mm) falling flat onto a shell plate in the same single surface contact
+    stops with its axis at the plate's contact surface + its radius (0.5 + 5 mm, within 5% of the
+    radius) instead of passing through."""
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+    pids = plate(b, 2, 8, 40.0, 0.0, 1000, 5000)
+    b.add_spc(pids.ravel(), True, True, True, True, True, True)
+    b.add_section_beam(3, "tube", (10.0, 1.0))
+    b.add_part(3, 3, 1)
+    nb = 8
+    ids = 1 + np.arange(nb + 1)
+    b.add_nodes(ids, np.stack([np.linspace(5.0, 35.0, nb + 1), np.full(nb + 1, 20.0), np.full(nb + 1, 8.0)], 1))
+    b.add_beams(np.arange(1, nb + 1), 3, np.stack([ids[:-1], ids[1:]], 1), orientation=[(0.0, 0.0, 1.0)] * nb)
+    b.set_initial_velocity(list(ids), (0.0, 0.0, -2.0))
+    b.add_contact(1, "single_surface", parts=[2, 3])
+    model = b.finalize(device)
+    bi = np.nonzero(np.isin(model.node_ids, ids))[0]
+    zmin = []
+    run_sampled(model, 3.0, every=20, sample=lambda s, t: zmin.append(s.x.numpy()[bi, 2].min()))
+    assert min(zmin) > 5.5 - 0.05 * 5.0

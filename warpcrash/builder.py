@@ -1103,7 +1103,8 @@ class ModelBuilder:
 
         cons = constraints_mod.build(self, xyz, node_mass, bc_mask, rbs, node_index, part_index, sh_nodes)
         arr = lambda a, dt: wp.array(a, dtype=dt, device=d)  # noqa: E731
-        contacts = self._contact_interfaces(d, node_ids, xyz, node_index, part_ids, part_index, hex_nodes, hex_part, vol.numpy() if nh else np.zeros(0), sh_nodes, sh_part, sh_t)
+        contacts = self._contact_interfaces(d, node_ids, xyz, node_index, part_ids, part_index, hex_nodes, hex_part,
+                                            vol.numpy() if nh else np.zeros(0), sh_nodes, sh_part, sh_t, bm_nodes, bm_part)
         model = Model(
             device=d,
             units=self.units,
@@ -1206,8 +1207,10 @@ class ModelBuilder:
         )
         return model
 
-    def _contact_interfaces(self, d, node_ids, xyz, node_index, part_ids, part_index, hex_nodes, hex_part, hex_vol, sh_nodes, sh_part, sh_t):
-        """Device data of each contact interface: slave nodes, segments, thickness offsets."""
+    def _contact_interfaces(self, d, node_ids, xyz, node_index, part_ids, part_index, hex_nodes, hex_part, hex_vol, sh_nodes,
+                            sh_part, sh_t, bm_nodes, bm_part):
+        """Device data of each contact interface: slave nodes, segments, thickness offsets. Beams of a
+        single surface's parts contribute their nodes as slaves, offset by half the section's size."""
         from .io.surface import HEX_FACES
         from .model import ContactInterface
 
@@ -1216,6 +1219,10 @@ class ModelBuilder:
         shell_half = np.zeros(nn)
         if len(sh_nodes):
             np.maximum.at(shell_half, sh_nodes.reshape(-1), np.repeat(0.5 * sh_t, 4))
+        if len(bm_nodes):
+            half_size = np.array([0.5 * max(self.sections[self.parts[int(p)].secid].get("dims", (0.0,))[:2])
+                                  if self.sections[self.parts[int(p)].secid]["kind"] == "beam" else 0.0 for p in part_ids])
+            np.maximum.at(shell_half, bm_nodes.reshape(-1), np.repeat(half_size[bm_part], 2))
         # SOFT = 0 stiffness of every shell and exterior solid face: K A / max diagonal (shells),
         # K A^2 / V (solids), K = E / (3 (1 - 2 nu)) the bulk modulus of the part's material
         bulk = np.zeros(len(part_ids))
@@ -1281,7 +1288,8 @@ class ModelBuilder:
             if len(seg) == 0:
                 raise InputError(f"*CONTACT {cid}: the master parts have no shell or solid segments")
             if c["kind"] == "single_surface":
-                slave = np.unique(seg.reshape(-1))
+                beam_nodes = bm_nodes[np.isin(bm_part, pidx)].reshape(-1) if len(bm_nodes) else np.zeros(0, np.int32)
+                slave = np.unique(np.concatenate([seg.reshape(-1), beam_nodes]))
             else:
                 slave = np.arange(nn) if c["slave"] is None else node_index(c["slave"], f"*CONTACT {cid}")
             P = xyz[seg]
