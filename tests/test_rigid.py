@@ -215,7 +215,8 @@ def pendulum(theta0_deg, d=100.0, joint="revolute"):
 
 def test_pendulum_on_revolute_joint_period(device):
     """Compound pendulum, 5 deg: T = 2 pi sqrt(I_pivot / (M g d)) (1 + theta0^2 / 16) within 1%;
-    the swing stays in the x-z plane (revolute axis y; the penalty joint lets it stray 1e-3 d)."""
+    the swing stays in the x-z plane (revolute axis y; the penalty joint lets it stray 1e-3 d); the
+    joint force carries the weight."""
     d = 25.0
     b = pendulum(5.0, d)
     m = b.finalize(device)
@@ -224,8 +225,12 @@ def test_pendulum_on_revolute_joint_period(device):
     dc = np.linalg.norm(m.rigid.com[0])
     T = 2 * np.pi * np.sqrt((I_c + M * dc**2) / (M * G * dc)) * (1 + np.radians(5.0) ** 2 / 16)
     hist = []
-    run_sampled(m, 2.2 * T, every=20, sample=lambda s, t: hist.append((t, *s.rb_com.numpy()[0])))
+    run_sampled(m, 2.2 * T, every=20, sample=lambda s, t: hist.append((t, *s.rb_com.numpy()[0],
+                                                                      s.joint_force.numpy()[:, 2].sum())))
     h = np.asarray(hist)
+    # the pivot carries the weight (damped penalty springs: a smooth force; 2%: centripetal and
+    # cos terms at 5 deg are below 1%)
+    assert abs(h[len(h) // 10:, 4].mean() / (M * G) - 1.0) < 0.02
     x = h[:, 1]
     up = np.nonzero((x[:-1] < 0) & (x[1:] >= 0))[0]
     tc = h[up, 0] - x[up] * (h[up + 1, 0] - h[up, 0]) / (x[up + 1] - x[up])

@@ -224,10 +224,11 @@ class ModelBuilder:
         """*CONSTRAINED_EXTRA_NODES: the nodes move with rigid part ``pid`` (their masses join it)."""
         self.extra_nodes.append((int(pid), self._nodes_of(nodes, f"*CONSTRAINED_EXTRA_NODES {pid}")))
 
-    def add_joint(self, jid: int, kind: str, nodes, rps: float = 1.0) -> int:
+    def add_joint(self, jid: int, kind: str, nodes, rps: float = 1.0, damp: float = 1.0) -> int:
         """*CONSTRAINED_JOINT_SPHERICAL (nodes N1 N2), _REVOLUTE (N1 N2 N3 N4: pairs N1-N2 and N3-N4 on
         the axis) or _TRANSLATIONAL (N1..N6: three pairs, free along N1 -> N3): penalty springs
-        k = 0.1 RPS m* / dt^2 between the pairs (node ids; N1, N3, N5 on the first body)."""
+        k = 0.1 RPS m* / dt^2 between the pairs (node ids; N1, N3, N5 on the first body), damped
+        with DAMP x their critical damping (the joint's violation only)."""
         need = {"spherical": 2, "revolute": 4, "translational": 6}
         key = f"*CONSTRAINED_JOINT_{kind.upper()} {jid}"
         if kind not in need:
@@ -237,7 +238,9 @@ class ModelBuilder:
             raise InputError(f"{key}: needs {need[kind]} nodes, got {len(nodes)}")
         if rps <= 0.0:
             raise InputError(f"{key}: RPS must be > 0")
-        self.joints.append(dict(jid=int(jid), kind=kind, nodes=nodes, rps=float(rps)))
+        if not (0.0 <= damp <= 1.0):
+            raise InputError(f"{key}: DAMP = {damp} must lie in [0, 1]")
+        self.joints.append(dict(jid=int(jid), kind=kind, nodes=nodes, rps=float(rps), damp=float(damp)))
         return jid
 
     def add_spotweld(self, wid: int, n1: int, n2: int, sn: float = 0.0, ss: float = 0.0, n: float = 2.0,

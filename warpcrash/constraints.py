@@ -37,7 +37,7 @@ def pair_mass(m1, m2):
 def build(b, xyz, node_mass, bc_mask, rbs, node_index, part_index, sh_nodes) -> dict:
     """Arrays of joints, spotwelds and joint stiffnesses (empty lists become length-0 arrays)."""
     me = node_effective_mass(node_mass, bc_mask, xyz, rbs)
-    pairs, axis, scale, jpair_id = [], [], [], []
+    pairs, axis, scale, jpair_id, jdamp = [], [], [], [], []
     for j in b.joints:
         key = f"*CONSTRAINED_JOINT_{j['kind'].upper()} {j['jid']}"
         idx = node_index(j["nodes"], key)
@@ -57,6 +57,7 @@ def build(b, xyz, node_mass, bc_mask, rbs, node_index, part_index, sh_nodes) -> 
             pairs.append((idx[a], idx[c]))
             axis.append(axp)
             scale.append(0.1 * j["rps"])
+            jdamp.append(j.get("damp", 1.0))
             jpair_id.append(j["jid"])
     pairs = np.asarray(pairs, np.int64).reshape(-1, 2)
     jm = pair_mass(me[pairs[:, 0]], me[pairs[:, 1]]) if len(pairs) else np.zeros(0)
@@ -104,7 +105,7 @@ def build(b, xyz, node_mass, bc_mask, rbs, node_index, part_index, sh_nodes) -> 
         sc.append((js["k"], js["c"], js["stop"], js["k_stop"]))
         sid.append(js["sid"])
     return dict(joint_pairs=pairs, joint_axis=np.asarray(axis, np.int64).reshape(-1, 2), joint_scale=np.asarray(scale),
-                joint_meff=np.minimum(jm, INF), joint_pair_id=np.asarray(jpair_id, np.int64),
+                joint_meff=np.minimum(jm, INF), joint_damp=np.asarray(jdamp), joint_pair_id=np.asarray(jpair_id, np.int64),
                 weld_pairs=wpairs, weld_normal=np.asarray(wn).reshape(-1, 3), weld_offset=np.asarray(wo).reshape(-1, 3), weld_strength=np.asarray(ws).reshape(-1, 4),
                 weld_tf=np.asarray(wt), weld_meff=wm, weld_ids=np.asarray(wid, np.int64),
                 js_bodies=np.asarray(sb, np.int64).reshape(-1, 2), js_axis=np.asarray(sa).reshape(-1, 3),

@@ -245,6 +245,7 @@ class Model:
         self.cons = dict(
             joint_pairs=up("joint_pairs", int, (0, 2)), joint_axis=up("joint_axis", int, (0, 2)),
             joint_scale=up("joint_scale", float, 0), joint_meff=up("joint_meff", float, 0),
+            joint_damp=up("joint_damp", float, 0),
             weld_pairs=up("weld_pairs", int, (0, 2)), weld_normal=up("weld_normal", wp.vec3, 0),
             weld_offset=up("weld_offset", wp.vec3, 0),
             weld_meff=up("weld_meff", float, 0), weld_strength=up("weld_strength", wp.vec4, 0),

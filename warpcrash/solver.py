@@ -136,7 +136,7 @@ class ExplicitSolver:
         c = m.cons
         if m.joint_pair_count:
             wp.launch(joint_pair_forces, m.joint_pair_count,
-                      inputs=[c["joint_pairs"], c["joint_axis"], c["joint_scale"], c["joint_meff"], s.x, s.dt],
+                      inputs=[c["joint_pairs"], c["joint_axis"], c["joint_scale"], c["joint_damp"], c["joint_meff"], s.x, s.v, s.dt],
                       outputs=[s.f, s.joint_force], device=m.device)
         if m.weld_count:
             wp.launch(spotweld_forces, m.weld_count,

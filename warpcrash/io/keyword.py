@@ -773,7 +773,8 @@ def _constrained_extra_nodes(c: Ctx) -> None:
 
 
 def _constrained_joint(c: Ctx) -> None:
-    """*CONSTRAINED_JOINT_SPHERICAL / _REVOLUTE / _TRANSLATIONAL: N1 .. N6 RPS DAMP (penalty)."""
+    """*CONSTRAINED_JOINT_SPHERICAL / _REVOLUTE / _TRANSLATIONAL: N1 .. N6 RPS DAMP (penalty; DAMP 0
+    means the default 1: critically damped joint springs)."""
     kind = c.name.rsplit("_", 1)[1].lower()
     k0 = 1 if c.option == "ID" else 0
     c.need(k0 + 1)
@@ -781,9 +782,7 @@ def _constrained_joint(c: Ctx) -> None:
     v = c.floats(k0, ["n1", "n2", "n3", "n4", "n5", "n6", "rps", "damp"])
     need = {"spherical": 2, "revolute": 4, "translational": 6}[kind]
     nodes = [int(n) + c.tr.off("node") for n in v[:need]]
-    if v[7]:
-        c.r._warn(f"{c.where(c.cards[k0])}: joint DAMP ignored (undamped penalty joint)")
-    _guard(c, c.cards[k0], c.r.b.add_joint, jid, kind, nodes, rps=v[6] or 1.0)
+    _guard(c, c.cards[k0], c.r.b.add_joint, jid, kind, nodes, rps=v[6] or 1.0, damp=v[7] or 1.0)
 
 
 def _constrained_spotweld(c: Ctx) -> None:

@@ -199,7 +199,7 @@ def write(model, path: str) -> None:
         out += ["*CONSTRAINED_EXTRA_NODES_SET\n", _row(pid, node_set(nodes))]
     for j in b.joints:
         out += [f"*CONSTRAINED_JOINT_{j['kind'].upper()}_ID\n", _row(j["jid"]),
-                _row(*(j["nodes"] + [0] * (6 - len(j["nodes"]))), j["rps"], 0.0)]
+                _row(*(j["nodes"] + [0] * (6 - len(j["nodes"]))), j["rps"], j.get("damp", 1.0))]
     for w in b.spotwelds:
         out += ["*CONSTRAINED_SPOTWELD_ID\n", _row(w["wid"]), _row(w["n1"], w["n2"], w["sn"], w["ss"], w["n"], w["m"], w["tf"])]
     for js in b.joint_stiffness:

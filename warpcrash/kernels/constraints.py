@@ -29,9 +29,11 @@ def pair_gap(x: wp.array(dtype=wp.vec3d), n1: int, n2: int, axis_a: int, axis_b:
 
 @wp.kernel
 def joint_pair_forces(pairs: wp.array2d(dtype=int), axis: wp.array2d(dtype=int), scale: wp.array(dtype=float),
-                      meff: wp.array(dtype=float), x: wp.array(dtype=wp.vec3d), dt: wp.array(dtype=float),
+                      damp: wp.array(dtype=float), meff: wp.array(dtype=float), x: wp.array(dtype=wp.vec3d),
+                      v: wp.array(dtype=wp.vec3d), dt: wp.array(dtype=float),
                       f: wp.array(dtype=wp.vec3), force: wp.array(dtype=wp.vec3)):
-    """Penalty force k d on the first node of each joint pair (and -k d on the second)."""
+    """Penalty force k d + c d' on the first node of each joint pair (and minus that on the second);
+    c = DAMP x the critical 2 sqrt(k m*) of the pair's spring: it damps only the joint's violation."""
     j = wp.tid()
     h = dt[1]
     force[j] = wp.vec3()
@@ -40,7 +42,15 @@ def joint_pair_forces(pairs: wp.array2d(dtype=int), axis: wp.array2d(dtype=int),
     n1 = pairs[j, 0]
     n2 = pairs[j, 1]
     d = pair_gap(x, n1, n2, axis[j, 0], axis[j, 1])
-    F = (scale[j] * meff[j] / (h * h)) * d
+    dv = wp.vec3(v[n2] - v[n1])
+    if axis[j, 0] >= 0:
+        e = wp.vec3(x[axis[j, 1]] - x[axis[j, 0]])
+        le = wp.length(e)
+        if le > 0.0:
+            e = e / le
+            dv = dv - wp.dot(dv, e) * e
+    k = scale[j] * meff[j] / (h * h)
+    F = k * d + (2.0 * damp[j] * wp.sqrt(k * meff[j])) * dv
     wp.atomic_add(f, n1, F)
     wp.atomic_sub(f, n2, F)
     force[j] = F
