@@ -15,16 +15,15 @@ wp.set_module_options({"enable_backward": False})
 
 
 @wp.func
-def pair_gap(x: wp.array(dtype=wp.vec3d), n1: int, n2: int, axis_a: int, axis_b: int):
-    # separation of a node pair, less its component along the axis axis_a -> axis_b if given
-    d = wp.vec3(x[n2] - x[n1])
+def off_axis(u: wp.vec3, x: wp.array(dtype=wp.vec3d), axis_a: int, axis_b: int):
+    # u less its component along the axis axis_a -> axis_b (translational joints), if one is given
     if axis_a >= 0:
         e = wp.vec3(x[axis_b] - x[axis_a])
         le = wp.length(e)
         if le > 0.0:
             e = e / le
-            d = d - wp.dot(d, e) * e
-    return d
+            return u - wp.dot(u, e) * e
+    return u
 
 
 @wp.kernel
@@ -41,14 +40,8 @@ def joint_pair_forces(pairs: wp.array2d(dtype=int), axis: wp.array2d(dtype=int),
         return
     n1 = pairs[j, 0]
     n2 = pairs[j, 1]
-    d = pair_gap(x, n1, n2, axis[j, 0], axis[j, 1])
-    dv = wp.vec3(v[n2] - v[n1])
-    if axis[j, 0] >= 0:
-        e = wp.vec3(x[axis[j, 1]] - x[axis[j, 0]])
-        le = wp.length(e)
-        if le > 0.0:
-            e = e / le
-            dv = dv - wp.dot(dv, e) * e
+    d = off_axis(wp.vec3(x[n2] - x[n1]), x, axis[j, 0], axis[j, 1])
+    dv = off_axis(wp.vec3(v[n2] - v[n1]), x, axis[j, 0], axis[j, 1])
     k = scale[j] * meff[j] / (h * h)
     F = k * d + (2.0 * damp[j] * wp.sqrt(k * meff[j])) * dv
     wp.atomic_add(f, n1, F)
