@@ -52,6 +52,7 @@ class RerunSink(FrameSink):
             ),
             collapse_panels=True,
         ))
+        self._moving_walls = bool(len(model.wall_ids)) and bool((model.wall_mass.numpy() > 0.0).any())
         size = float(np.ptp(model.x0.numpy(), axis=0).max() or 1.0)
         for w, wid in enumerate(model.wall_ids):
             verts, tri = wall_surface(model, w, size)
@@ -88,7 +89,7 @@ class RerunSink(FrameSink):
         rec.log("energy/energy_ratio", rr.Scalars(float(ratio)))
         for p, pid in enumerate(model.part_ids):
             rec.log(f"matsum/part_{int(pid)}/internal", rr.Scalars(float(snap.part_internal[p])))
-        if len(model.wall_ids) and (model.wall_mass.numpy() > 0.0).any():
+        if self._moving_walls:
             disp = state.wall_disp.numpy()
             for w, wid in enumerate(model.wall_ids):
                 rec.log(f"model/walls/wall_{int(wid)}", rr.Transform3D(translation=disp[w]))

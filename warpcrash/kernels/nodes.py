@@ -11,6 +11,15 @@ from .rigid_wall import WallTable, wall_constrained_velocity
 wp.set_module_options({"enable_backward": False})
 
 
+@wp.func
+def accumulate_contact_work(f_contact: wp.array(dtype=wp.vec3), contact_work: wp.array(dtype=wp.float64),
+                            contact_pending: wp.array(dtype=wp.float64), i: int, dx_back: wp.vec3d, dx_ahead: wp.vec3d):
+    # trapezoidal work of node i's contact force (internal pairs: the sliding interface energy)
+    fcd = wp.vec3d(f_contact[i])
+    contact_work[i] = contact_work[i] + contact_pending[i] + wp.dot(fcd, dx_back)
+    contact_pending[i] = wp.dot(fcd, dx_ahead)
+
+
 @wp.kernel
 def node_update(
     mass: wp.array(dtype=float),
@@ -75,9 +84,8 @@ def node_update(
             if h1 > 0.0:
                 vr = (x_new - xo) / wp.float64(h1)
             if f_contact.shape[0] == mass.shape[0]:
-                fcd = wp.vec3d(f_contact[i])
-                contact_work[i] = contact_work[i] + contact_pending[i] + wp.dot(fcd, vo_r * wp.float64(0.5 * h0))
-                contact_pending[i] = wp.dot(fcd, vr * wp.float64(0.5 * h1))
+                accumulate_contact_work(f_contact, contact_work, contact_pending, i, vo_r * wp.float64(0.5 * h0),
+                                        vr * wp.float64(0.5 * h1))
             if inertia.shape[0] == mass.shape[0]:
                 omega[i] = wp.vec3(rb_omega[bi])
             if ha > 0.0:
@@ -149,10 +157,7 @@ def node_update(
     fx = wp.vec3d(fe + fc)
     fdd = wp.vec3d(fd)
     if f_contact.shape[0] == mass.shape[0]:
-        # contact forces are internal pairs: their work is the sliding interface energy
-        fcd = wp.vec3d(f_contact[i])
-        contact_work[i] = contact_work[i] + contact_pending[i] + wp.dot(fcd, dx_back)
-        contact_pending[i] = wp.dot(fcd, dx_ahead)
+        accumulate_contact_work(f_contact, contact_work, contact_pending, i, dx_back, dx_ahead)
     ext_work[i] = ext_work[i] + ext_pending[i] + wp.dot(fx, dx_back)
     ext_pending[i] = wp.dot(fx, dx_ahead)
     damp_work[i] = damp_work[i] + damp_pending[i] - wp.dot(fdd, dx_back)
