@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# device_run.sh STAGE...: the GPU jobs of a device session, each logged to $OUT/STAGE.log.
+#   tests   the CPU test suite on cuda:0 (tests that need the CPU compiler, rerun or pxr skipped)
+#   checks  benchmarks/gpu_checks.py (tube crush, run-to-run agreement)
+#   bench   benchmarks/bench_cycle.py hex/shell 10k..2M and the tube with contact
+#   fine    the tube crush with a 1.25 mm mesh (mesh convergence, too slow for the CPU)
+# Warp must be importable (SH/device/with-warp sets PYTHONPATH).
+set -u
+OUT=${OUT:-/tmp/out}
+mkdir -p "$OUT"
+export PYTHONPATH="${PYTHONPATH:-}:$PWD"
+nvidia-smi --query-gpu=name,memory.total,clocks.max.sm --format=csv > "$OUT/gpu.txt" 2>&1
+git log -1 --oneline > "$OUT/commit.txt" 2>/dev/null || true
+for st in "$@"; do
+  case $st in
+    tests)  WARPCRASH_TEST_DEVICE=cuda:0 timeout 500 python3 -m pytest -q -x -p no:cacheprovider tests \
+              -k "not cli and not deck and not round_trip and not replay and not usd and not rerun" ;;
+    checks) timeout 400 python3 benchmarks/gpu_checks.py --device cuda ;;
+    bench)  timeout 400 python3 benchmarks/bench_cycle.py --kinds hex,shell --sizes 10000,100000,1000000,2000000 ;;
+    tube)   timeout 300 python3 benchmarks/bench_cycle.py --kinds tube --sizes 20000,200000 ;;
+    fine)   timeout 500 python3 benchmarks/gpu_checks.py --device cuda --h 1.25 --repeat-end 0.5 ;;
+    *) echo "unknown stage $st" ;;
+  esac > "$OUT/$st.log" 2>&1
+  echo "$st rc $?" | tee -a "$OUT/rc.txt"
+  tail -5 "$OUT/$st.log"
+done
