@@ -13,7 +13,7 @@ nvidia-smi --query-gpu=name,memory.total,clocks.max.sm --format=csv > "$OUT/gpu.
 git log -1 --oneline > "$OUT/commit.txt" 2>/dev/null || true
 for st in "$@"; do
   case $st in
-    tests)  WARPCRASH_TEST_DEVICE=cuda:0 timeout 500 python3 -m pytest -q -x -p no:cacheprovider tests \
+    tests)  WARPCRASH_TEST_DEVICE=cuda:0 timeout 500 python3 -m pytest -q -p no:cacheprovider tests \
               -k "not cli and not deck and not round_trip and not replay and not usd and not rerun" ;;
     checks) timeout 400 python3 benchmarks/gpu_checks.py --device cuda ;;
     bench)  timeout 400 python3 benchmarks/bench_cycle.py --kinds hex,shell --sizes 10000,100000,1000000,2000000 ;;

@@ -1048,23 +1048,6 @@ class ModelBuilder:
         if len(load_curve) == 0:
             load_curve, load_scale = np.full((1, 6), -1, np.int32), np.zeros((1, 6), np.float32)
 
-        # zero-mass check: a free node that carries an element or load needs mass
-        used = np.zeros(nn, bool)
-        if slots_node:
-            used[sn_all] = True
-        if nd:
-            used[d_nodes.reshape(-1)] = True
-        free = (bc_mask & 7) != 7
-        bad = np.nonzero(used & free & (node_mass <= 0.0))[0]
-        if len(bad):
-            nid = int(node_ids[bad[0]])
-            where = ""
-            if nd:
-                hit = np.nonzero((d_nodes == bad[0]).any(axis=1))[0]
-                if len(hit):
-                    where = f" (used by *ELEMENT_DISCRETE {int(discrete_ids[hit[0]])})"
-            raise InputError(f"*NODE {nid}: zero mass on an unconstrained node{where}; add *ELEMENT_MASS or fix it")
-
         n_rigid_el = int(np.sum(mat_law[part_mat[hex_part]] == 20)) + int(np.sum(mat_law[part_mat[sh_part]] == 20)) \
             + int(np.sum(mat_law[part_mat[bm_part]] == 20))
         if nh + nd + nsh + nbm - n_rigid_el == 0 and self.controls.dt_max <= 0.0 and self.controls.dt_max_curve is None:
@@ -1076,6 +1059,23 @@ class ModelBuilder:
         rbs = rigid_mod.build(self, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_part, sh_nodes,
                               sh_part, sh_t, bm_nodes, bm_part, part_area, node_index,
                               lambda lc: curve_idx(lc, "*BOUNDARY_PRESCRIBED_MOTION_RIGID"))
+        # zero-mass check: a free node that carries an element or load needs mass
+        used = np.zeros(nn, bool)
+        if slots_node:
+            used[sn_all] = True
+        if nd:
+            used[d_nodes.reshape(-1)] = True
+        free = ((bc_mask & 7) != 7) & ((rbs.node_body < 0) if rbs is not None else True)  # body nodes move with their body
+        bad = np.nonzero(used & free & (node_mass <= 0.0))[0]
+        if len(bad):
+            nid = int(node_ids[bad[0]])
+            where = ""
+            if nd:
+                hit = np.nonzero((d_nodes == bad[0]).any(axis=1))[0]
+                if len(hit):
+                    where = f" (used by *ELEMENT_DISCRETE {int(discrete_ids[hit[0]])})"
+            raise InputError(f"*NODE {nid}: zero mass on an unconstrained node{where}; add *ELEMENT_MASS or fix it")
+
         if rbs is not None:
             on_rb = rbs.node_body >= 0
             bad = np.nonzero(on_rb & (bc_mask != 0))[0]

@@ -70,12 +70,12 @@ def build(b, xyz, node_mass, bc_mask, rbs, node_index, part_index, sh_nodes) -> 
         d = xyz[i2] - xyz[i1]
         if np.linalg.norm(d) > 1e-9:
             n = d / np.linalg.norm(d)
-        else:  # coincident nodes: the mean normal of the shells at the first node
+        else:  # coincident nodes: the mean normal of the shells at the first node (else the second)
             if shell_normal is None:
                 shell_normal = _nodal_shell_normals(xyz, sh_nodes)
-            n = shell_normal[i1]
+            n = shell_normal[i1] if np.linalg.norm(shell_normal[i1]) > 0.0 else shell_normal[i2]
             if np.linalg.norm(n) == 0.0:
-                raise InputError(f"{key}: coincident nodes and no shell at node {w['n1']} to give the weld axis")
+                raise InputError(f"{key}: coincident nodes and no shell at node {w['n1']} or {w['n2']} to give the weld axis")
         wp_.append((i1, i2))
         wn.append(n)
         wo.append(d)

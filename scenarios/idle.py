@@ -1,0 +1,37 @@
+"""Seed test 4.1, vehicle in idle (CEN/TR 16303): the default truck under gravity only for 1.5 s,
+standing on the rigid road (friction 0.3). Measurement points (seed fig. 39): the flatbed's lead
+edge and the flatbed above the rear axle, written to nodout; energies to glstat.
+
+Run: ``warpcrash run scenarios/idle.py`` (coarse mesh; ``H`` sets the element size).
+"""
+from __future__ import annotations
+
+import os
+
+from warpcrash import ModelBuilder
+from warpcrash.vehicles.truck import GRAVITY, apply_preload, build_truck
+
+H = float(os.environ.get("WARPCRASH_TRUCK_H", "150"))
+END_TIME = 1500.0  # ms
+
+
+def road(b: ModelBuilder, friction: float = 0.3) -> None:
+    """The rigid road: a stonewall at z = 0 for every node."""
+    b.add_rigid_wall(1, (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), friction=friction)
+
+
+def truck(params=None, h: float = H, self_contact: bool = True):
+    T = build_truck(params, h=h, self_contact=self_contact)
+    b = T.builder
+    b.set_gravity(0.0, 0.0, -GRAVITY)
+    road(b)
+    apply_preload(T)
+    return T
+
+
+def build(params=None, h: float = H, end_time: float = END_TIME, self_contact: bool = True) -> ModelBuilder:
+    T = truck(params, h, self_contact)
+    b = T.builder
+    b.controls.end_time = end_time
+    b.controls.glstat_dt = 5.0
+    return b

@@ -1,0 +1,92 @@
+"""The generic N2A/N3D truck (warpcrash.vehicles.truck): masses, presets and how the parameters
+change the model, on the coarse mesh (150 mm)."""
+import numpy as np
+import pytest
+
+from warpcrash.errors import InputError
+from warpcrash.io.mass_report import mass_report
+from warpcrash.vehicles.n2a_n3d import TruckParameters
+from warpcrash.vehicles.truck import GRAVITY, build_truck, preset, total_mass
+
+H = 150.0
+
+
+def _built(params=None):
+    T = build_truck(params, h=H, self_contact=False)
+    return T, T.builder.finalize("cpu")
+
+
+def test_default_truck_is_the_seeds_9600_kg_test_vehicle():
+    # seed tab. 1: test vehicle 9600 kg; tolerance 1% (issue 9). The structure masses the report
+    # does not give are fixed component values (truck.COMPONENT_MASS, GUIDE_MASS), not fitted.
+    T, m = _built()
+    rep = mass_report(m, T.axle_x)
+    assert abs(rep["total"] - 9600.0) / 9600.0 < 0.01, rep["total"]
+    assert m.shell_count + m.hex_count + len(m.bm_part_host) < 15000  # coarse mesh for the CPU
+    # the mass does not depend on the mesh size beyond 1% (densities and target masses are fixed)
+    m2 = build_truck(h=100.0, self_contact=False).builder.finalize("cpu")
+    assert abs(mass_report(m2)["total"] - rep["total"]) / rep["total"] < 0.01
+
+
+def test_cargo_mass_enters_the_total_and_the_axle_loads_by_the_lever_rule():
+    # +500 kg of cargo: total +500 kg (1e-9: bookkeeping), rear axle load + 500 g (xc - xf) / (xr - xf)
+    T0, m0 = _built()
+    T1, m1 = _built(dict(CARGMASS=4790.0 + 500.0))
+    r0, r1 = mass_report(m0, T0.axle_x), mass_report(m1, T1.axle_x)
+    assert r1["total"] - r0["total"] == pytest.approx(500.0, rel=1e-9)
+    xf, xr = T0.axle_x
+    xc = xf + (r1["cg"][0] * r1["total"] - r0["cg"][0] * r0["total"]) / 500.0 - xf
+    assert xc == pytest.approx(T0.flatbed_x0 + 2000.0, abs=1.0)  # cargo centre: flatbed start + CRGXPOS
+    d_rear = r1["axle_loads"]["rear"] - r0["axle_loads"]["rear"]
+    assert d_rear == pytest.approx(500.0 * GRAVITY * (xc - xf) / (xr - xf), rel=1e-6)
+
+
+def test_n2a_bollard_preset_weighs_7500_kg():
+    p = preset("n2a_bollard", h=H)
+    assert abs(total_mass(p, H) - 7500.0) / 7500.0 < 0.01
+    assert p["WHBASE"] == 3900.0 and 0.0 < p["CARGMASS"] < 4790.0
+    with pytest.raises(InputError, match="preset 'x' unknown"):
+        preset("x")
+
+
+def test_longer_wheelbase_moves_the_rear_axle_and_boxes_3_to_5():
+    # seed 3.11: boxes 1-2 stay 1 m behind the front axle, boxes 3-5 and the rear axle move
+    T0 = build_truck(h=H, self_contact=False)
+    T1 = build_truck(dict(WHBASE=5090.0 + 600.0), h=H, self_contact=False)
+    assert T1.axle_x[1] - T0.axle_x[1] == pytest.approx(600.0)
+    assert T1.axle_x[0] == T0.axle_x[0]
+    d = np.array(T1.box_x) - np.array(T0.box_x)
+    assert np.allclose(d[:2], 0.0) and np.all(d[2:] > 50.0)
+
+
+def test_frame_fitness_zero_gives_56_percent_stiffness_and_55_percent_yield():
+    # seed (crash-related stiffness, after [7]): FRAMFIT 0 -> E x 0.5625, yield x 0.55
+    T0 = build_truck(h=H, self_contact=False)
+    T1 = build_truck(dict(FRAMFIT=0.0), h=H, self_contact=False)
+    pid = T0.parts["frame rails"]
+    m0 = T0.builder.materials[T0.builder.parts[pid].mid].params
+    m1 = T1.builder.materials[T1.builder.parts[pid].mid].params
+    assert m1["e"] / m0["e"] == pytest.approx(0.5625)
+    assert m1["sigy"] / m0["sigy"] == pytest.approx(0.55)
+
+
+def test_suspension_and_crash_parameters_reach_their_elements():
+    # each suspension parameter sets its discrete element; spotweld limits their welds
+    T = build_truck(dict(FSPRING=0.2, RDAMP=5.0, FSPUPB=60.0, FRCMSN=123.0, FRBMPSS=33.0), h=H, self_contact=False)
+    b = T.builder
+    mats = {pid: b.materials[b.parts[pid].mid] for pid in b.parts}
+    fr = T.suspensions["front left"]
+    pid_a = b._d_part[b._d_ids.index(fr["A"])]
+    assert mats[pid_a].params["k"] == 0.2
+    rr = T.suspensions["rear left"]
+    assert mats[b._d_part[b._d_ids.index(rr["B"])]].params["dc"] == 5.0
+    sn = {w["sn"] for w in b.spotwelds}
+    ss = {w["ss"] for w in b.spotwelds}
+    assert 123.0 in sn and 33.0 in ss
+
+
+def test_absurd_truck_is_refused_naming_the_parameters():
+    with pytest.raises(InputError, match="CRGXSIZ"):
+        build_truck(dict(CRGXSIZ=8000.0), h=H)
+    with pytest.raises(InputError, match="mesh size"):
+        build_truck(h=1.0)
