@@ -375,13 +375,14 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
     bc, bq = quad_grid((0.0, -0.5 * CAB_WIDTH, zb0), (0.0, CAB_WIDTH, 0.0), (0.0, 0.0, zb1 - zb0), M.n(CAB_WIDTH, 4), M.n(zb1 - zb0, 1))
     bmp, _ = M.shells(p_bmp, bc, bq)
     p_bre = part("bumper reinforcement", "bumper", beam_sec("box", (60.0, 100.0, 4.0)), mat("steel3", "plastic", m=STEEL3))
-    for s in (-1, 1):
-        end = rail_node(s, x_rail[0])
-        bn = M.nearest(bmp, np.array([0.0, s * yw, M.xyz[end][2]]))
-        arm = M.line(M.xyz[bn], M.xyz[end], max(1, M.n(x_rail[0])))
-        M.beams(p_bre, arm, (0.0, 0.0, 1.0))
-        weld(arm[0], bn)
-        weld(arm[-1], end, p["FRBMPSN"], p["FRBMPSS"])
+    for s in (-1, 1):  # per rail a triangle of arms (web top, bottom, diagonal): the web's nodes pin in its plane
+        for row, z_b in (("top", z1), ("bottom", z0), ("top", z0)):
+            end = rail_node(s, x_rail[0], row)
+            bn = M.nearest(bmp, np.array([0.0, s * yw, z_b]))
+            arm = M.line(M.xyz[bn], M.xyz[end], max(1, M.n(x_rail[0])))
+            M.beams(p_bre, arm, (0.0, 0.0, 1.0))
+            weld(arm[0], bn)
+            weld(arm[-1], end, p["FRBMPSN"], p["FRBMPSS"])
     p_rub = part("rear underrun bar", "bumper", beam_sec("box", (60.0, 100.0, 4.0)), mat("steel3", "plastic", m=STEEL3))
     xu = x_rail[1] - 50.0
     bar = M.line((xu, -0.5 * CAB_WIDTH + 100.0, p["RBMPZPOS"]), (xu, 0.5 * CAB_WIDTH - 100.0, p["RBMPZPOS"]), M.n(CAB_WIDTH, 4))
@@ -613,12 +614,13 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
         bn_, _ = M.shells(pb, bc_, bq_)
         b.set_rigid_part_mass(pb, p[f"BOX{k + 1}MASS"])
         T.box_x.append(x0)
-        for xh in (x0 + 0.25 * sx, x0 + 0.75 * sx):
-            rn = rail_node(s, xh, "mid")
-            q = M.xyz[rn]
-            holder = M.nodes([[q[0], y_in, q[2]]])
-            b.add_extra_nodes(pb, holder)
-            M.beams(p_hold, [rn, holder[0]], (1.0, 0.0, 0.0))
+        for xh in (x0 + 0.25 * sx, x0 + 0.75 * sx):  # holders at the web's top and bottom (no pivot)
+            for row in ("top", "bottom"):
+                rn = rail_node(s, xh, row)
+                q = M.xyz[rn]
+                holder = M.nodes([[q[0], y_in, q[2]]])
+                b.add_extra_nodes(pb, holder)
+                M.beams(p_hold, [rn, holder[0]], (1.0, 0.0, 0.0))
 
     # ---- suspensions: axle body node under each rail, spring to the rail bottom above it
     for w in wheels:
