@@ -56,6 +56,7 @@ FRONT_OVERHANG = 1300.0  # bumper face to front axle [mm] (area 1 of seed fig. 3
 FRAME_WIDTH = 850.0  # between the rail webs [mm] (EU truck frames: 850 mm outside)
 CAB_X = (100.0, 2000.0)  # cab from behind the bumper to its rear wall [mm]
 CAB_WIDTH, CAB_HEIGHT = 2300.0, 1700.0
+CAB_ROOF_CROWN = 120.0  # rise of the roof's transverse arch [mm]
 CAB_FLOOR_GAP = 150.0  # cab floor above the rail top [mm]
 TYRE_WIDTH = 295.0  # 295/80 R22.5 (seed tab. 3)
 RIM_RATIO = 571.5 / 1043.5  # rim / outer diameter of the default tyre type, kept when WHODIA scales
@@ -337,6 +338,8 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
     zc0 = z1 + CAB_FLOOR_GAP
     cab_lo, cab_hi = (CAB_X[0], -0.5 * CAB_WIDTH, zc0), (CAB_X[1], 0.5 * CAB_WIDTH, zc0 + CAB_HEIGHT)
     cc, cq = _box_surface(cab_lo, cab_hi, max(h, 200.0))
+    top = np.abs(cc[:, 2] - cab_hi[2]) < 1e-6  # crowned roof (a flat 1 mm sheet sags under its own weight)
+    cc[top, 2] += CAB_ROOF_CROWN * (1.0 - (2.0 * cc[top, 1] / CAB_WIDTH) ** 2)
     X = cc[cq].mean(axis=1)
     win = (X[:, 0] < CAB_X[0] + 1.0) & (X[:, 2] > zc0 + 0.45 * CAB_HEIGHT)  # upper front face
     p_cab = part("cab", "cab", shell_sec(THICKNESS["cab"]), mat("steel2", "plastic", m=STEEL2), hg=hg)
@@ -570,7 +573,8 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
             else:
                 b.add_extra_nodes(p_rax, h_side)
             joint("revolute", [w_side[0], h_side[0], w_side[1], h_side[1]])
-            wheels[-1].update(rim=p_rim, tyre=p_tyre, centre=centre_w, x=xa, side=s, front=front)
+            wheels[-1].update(rim=p_rim, tyre=p_tyre, centre=centre_w, x=xa, side=s, front=front,
+                              nodes=np.unique(np.concatenate([rim_n, tn, w_side])))
     # tie rod between the steering arms (spherical joints)
     fw = [w for w in wheels if w["front"]]
     p_tr = part("tie rod", "axles", beam_sec("circle", (40.0,)), mat("steel3", "plastic", m=STEEL3))
@@ -757,3 +761,13 @@ def preset(name: str, h: float = 150.0, **overrides) -> TruckParameters:
             raise InputError(f"truck preset {name}: the vehicle without cargo already exceeds {spec['test_mass']} kg")
         p = TruckParameters({**p, "CARGMASS": cargo})
     return p
+
+
+def set_travel(T: Truck, velkmh: float | None = None) -> None:
+    """Seed 3.9: every node translates at TRVEL in -X (*INITIAL_VELOCITY_GENERATION), the wheels
+    also roll: omega_y = -TRVEL / R about their centres (no slip at the road)."""
+    v = (T.params["VELKMH"] if velkmh is None else velkmh) / 3.6  # km/h -> mm/ms
+    R = 0.5 * T.params["WHODIA"]
+    T.builder.set_initial_velocity("all", (-v, 0.0, 0.0))
+    for w in T.wheels:
+        T.builder.set_initial_velocity(w["nodes"], (-v, 0.0, 0.0), omega=(0.0, -v / R, 0.0), center=w["centre"])

@@ -1,0 +1,29 @@
+"""Seed test 4.2, linear track (CEN/TR 16303): the default truck at 100 km/h for 1.5 s on the rigid
+road with friction 0.3, gravity on. The vehicle should travel 41.7 m straight, keep its speed and
+stay within its suspension stoppers. Measurement points as in scenarios/idle.py.
+
+Status: runnable; not yet validated against the seed's numbers (issue 9 notes).
+Run: ``warpcrash run scenarios/linear_track.py``.
+"""
+from __future__ import annotations
+
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import idle  # noqa: E402  (the idle scenario's truck, gravity and road)
+
+from warpcrash import ModelBuilder
+from warpcrash.vehicles.truck import set_travel
+
+VELKMH = 100.0
+END_TIME = 1500.0  # ms
+
+
+def build(params=None, h: float = idle.H, end_time: float = END_TIME, self_contact: bool = True) -> ModelBuilder:
+    T = idle.truck(dict(params or {}, VELKMH=VELKMH), h, self_contact)
+    set_travel(T)
+    b = T.builder
+    b.controls.end_time = end_time
+    b.controls.glstat_dt = 5.0
+    return b
