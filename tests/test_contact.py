@@ -153,7 +153,7 @@ def test_eroded_elements_leave_the_contact_surface(device):
     assert s.x.numpy()[blk, 2].min() < 0.0  # passed the plate's plane
 
 
-def node_over_plate(soft=1, vdc=0.0, sofscl=0.1, sfm=1.0, v0=0.0, m=1.0, damping=0.0, gravity=False, z=1.5):
+def node_over_plate(soft=1, vdc=0.0, sofscl=0.1, sfm=1.0, v0=0.0, m=1.0, damping=0.0, gravity=False, z=1.5, ignore=0):
     """One point mass (no element) at height z over the centre of a segment of a fixed 2 x 2 plate
     of 10 mm shells (t = 1 mm: contact surface at z = 0.5)."""
     b = wc.ModelBuilder()
@@ -163,7 +163,8 @@ def node_over_plate(soft=1, vdc=0.0, sofscl=0.1, sfm=1.0, v0=0.0, m=1.0, damping
     b.add_node(1, 5.0, 5.0, z)
     b.add_mass(1, 1, m)
     b.set_initial_velocity([1], (0.0, 0.0, -v0))
-    b.add_contact(1, "nodes_to_surface", slave_nodes=[1], master_parts=[2], soft=soft, vdc=vdc, sofscl=sofscl, sfm=sfm)
+    b.add_contact(1, "nodes_to_surface", slave_nodes=[1], master_parts=[2], soft=soft, vdc=vdc, sofscl=sofscl, sfm=sfm,
+                  ignore=ignore)
     if gravity:
         b.set_gravity(0.0, 0.0, -G, lcid=b.add_curve(9, [0.0, 2.0, 1e6], [0.0, 1.0, 1.0]))
     b.controls.mass_damping = damping
@@ -180,6 +181,29 @@ def test_soft0_penalty_stiffness_from_bulk_modulus(device):
     k = 0.1 * 0.01 * K * 100.0 / np.sqrt(200.0)
     pen = 0.5 - s.x.numpy()[0, 2]
     assert abs(pen / (1.0 * G / k) - 1.0) < 0.01
+
+
+def test_ignore_tolerates_initial_penetration_and_pushes_back_beyond_it(tmp_path, device):
+    """IGNORE = 1: a node that starts 0.3 mm inside the contact surface (z = 0.2, surface at 0.5)
+    stays where it is (no kick: IGNORE = 0 throws it out past 0.5), and under gravity sinks by
+    m g / k from its initial position (the SOFT = 0 stiffness of the test above, 1%). The deck's
+    card C carries IGNORE through a round trip."""
+    from warpcrash.io.keyword import read, write
+
+    still = node_over_plate(z=0.2, ignore=1).finalize(device)
+    _, s = run_sampled(still, 2.0, every=100)
+    assert s.x.numpy()[0, 2] == pytest.approx(0.2, abs=1e-9)
+    kicked = node_over_plate(z=0.2, ignore=0).finalize(device)
+    _, s = run_sampled(kicked, 2.0, every=100)
+    assert s.x.numpy()[0, 2] > 0.5
+    b = node_over_plate(soft=0, sfm=0.01, damping=1.0, gravity=True, z=0.2, ignore=1)
+    model = b.finalize(device)
+    _, s = run_sampled(model, 15.0, every=500)
+    K = 210.0 / (3.0 * (1.0 - 2.0 * 0.3))
+    k = 0.1 * 0.01 * K * 100.0 / np.sqrt(200.0)
+    assert abs((0.2 - s.x.numpy()[0, 2]) / (1.0 * G / k) - 1.0) < 0.01
+    write(model, str(tmp_path / "i.k"))
+    assert read(str(tmp_path / "i.k")).finalize(device).contacts[0].ignore == 1
 
 
 def test_soft0_solid_face_stiffness():

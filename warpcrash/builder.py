@@ -589,7 +589,8 @@ class ModelBuilder:
 
     def add_contact(self, cid: int, kind: str = "single_surface", parts=None, slave_nodes=None, master_parts=None,
                     friction: float = 0.0, sofscl: float = 0.1, fd: float | None = None, dc: float = 0.0,
-                    vdc: float = 0.0, soft: int = 1, slsfac: float = 0.1, sfs: float = 1.0, sfm: float = 1.0) -> int:
+                    vdc: float = 0.0, soft: int = 1, slsfac: float = 0.1, sfs: float = 1.0, sfm: float = 1.0,
+                    ignore: int = 0) -> int:
         """Penalty contact: ``kind`` 'single_surface' (*CONTACT_AUTOMATIC_SINGLE_SURFACE: every node and
         segment of ``parts``) or 'nodes_to_surface' (*CONTACT_AUTOMATIC_NODES_TO_SURFACE: ``slave_nodes``
         (ids, {'set': sid}) against the segments of ``master_parts``). Segments: shell quads (both
@@ -597,7 +598,8 @@ class ModelBuilder:
 
         ``friction`` FS and ``fd`` FD (default FS) with decay ``dc`` DC [ms/mm]: mu = FD + (FS - FD)
         exp(-DC |v_rel|); ``vdc`` VDC viscous damping in percent of critical; ``soft`` 1 (SOFSCL
-        m*/dt^2) or 0 (SLSFAC x SFS/SFM x bulk-modulus stiffness)."""
+        m*/dt^2) or 0 (SLSFAC x SFS/SFM x bulk-modulus stiffness); ``ignore`` IGNORE 1 tolerates the
+        penetrations present at t = 0 (each slave node's shrinks as it backs out), 0 pushes them out."""
         key = f"*CONTACT {cid}"
         if kind not in ("single_surface", "nodes_to_surface"):
             raise InputError(f"{key}: kind {kind!r} unknown (single_surface, nodes_to_surface)")
@@ -610,6 +612,8 @@ class ModelBuilder:
             raise InputError(f"{key}: VDC = {vdc} must lie in [0, 100) percent of critical damping")
         if soft not in (0, 1):
             raise InputError(f"{key}: SOFT = {soft} is not supported (0 or 1)")
+        if ignore not in (0, 1):
+            raise InputError(f"{key}: IGNORE = {ignore} is not supported (0 or 1)")
         if kind == "single_surface" and not parts:
             raise InputError(f"*CONTACT_AUTOMATIC_SINGLE_SURFACE {cid}: needs parts")
         if kind == "nodes_to_surface" and (slave_nodes is None or not master_parts):
@@ -618,7 +622,8 @@ class ModelBuilder:
                                   slave=None if slave_nodes is None else self._nodes_of(slave_nodes, key),
                                   master=None if master_parts is None else [int(p) for p in master_parts],
                                   friction=float(friction), fd=float(fd), dc=float(dc), vdc=float(vdc), soft=int(soft),
-                                  sofscl=float(sofscl), slsfac=float(slsfac), sfs=float(sfs), sfm=float(sfm)))
+                                  sofscl=float(sofscl), slsfac=float(slsfac), sfs=float(sfs), sfm=float(sfm),
+                                  ignore=int(ignore)))
         return cid
 
     def add_history_nodes(self, nids) -> None:
@@ -1305,7 +1310,7 @@ class ModelBuilder:
             scale = c["slsfac"]
             out.append(ContactInterface(
                 cid=cid, kind=c["kind"], friction=c["friction"], sofscl=c["sofscl"], radius=float(radius),
-                soft=c["soft"], fd=c["fd"], dc=c["dc"], vdc=c["vdc"],
+                soft=c["soft"], fd=c["fd"], dc=c["dc"], vdc=c["vdc"], ignore=c.get("ignore", 0),
                 seg_k=wp.array((scale * c["sfm"] * np.concatenate(segk)).astype(np.float32), dtype=float, device=d),
                 slave_k=wp.array((scale * c["sfs"] * node_k[slave]).astype(np.float32), dtype=float, device=d),
                 slave_nodes=wp.array(slave.astype(np.int32), dtype=int, device=d),

@@ -86,6 +86,7 @@ class ContactInterface:
     fd: float = 0.0  # dynamic Coulomb coefficient
     dc: float = 0.0  # exponential decay coefficient [ms/mm]
     vdc: float = 0.0  # viscous damping, percent of critical
+    ignore: int = 0  # IGNORE: 1 tolerates initial penetrations (tracked per slave node)
 
 
 @dataclass
@@ -398,6 +399,7 @@ class Model:
             contact_work=wp.zeros(nn if self.contacts else 1, dtype=wp.float64, device=d),
             contact_pending=wp.zeros(nn if self.contacts else 1, dtype=wp.float64, device=d),
             contact_force=[wp.zeros(c.slave_nodes.shape[0], dtype=wp.vec3, device=d) for c in self.contacts],
+            contact_init_pen=[wp.full(c.slave_nodes.shape[0], -1.0, dtype=float, device=d) for c in self.contacts],
             dt=wp.zeros(2, dtype=float, device=d),
             time=wp.zeros(1, dtype=wp.float64, device=d),
             cycle=wp.zeros(1, dtype=int, device=d),
@@ -535,4 +537,5 @@ class State:
     contact_work: wp.array = None
     contact_pending: wp.array = None
     contact_force: list = None
+    contact_init_pen: list = None  # per interface, per slave node: tolerated initial penetration [mm] (IGNORE)
     extra: dict = field(default_factory=dict)

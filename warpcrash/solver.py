@@ -127,8 +127,9 @@ class ExplicitSolver:
                       inputs=[grid.id, wp.vec3d(*c.origin), float(c.radius), c.slave_nodes, c.slave_half_thick, c.seg_nodes,
                               c.seg_half_thick, c.seg_two_sided, c.seg_elem, self._centroids[k], c.seg_k, c.slave_k,
                               s.failed, s.sh_failed, m.mass, m.bc_mask, s.x, s.v, s.dt,
-                              int(c.soft), float(c.sofscl), float(c.friction), float(c.fd), float(c.dc), float(c.vdc)],
-                      outputs=[s.f, s.fc, s.contact_force[k]], device=m.device)
+                              int(c.soft), float(c.sofscl), float(c.friction), float(c.fd), float(c.dc), float(c.vdc),
+                              int(c.ignore)],
+                      outputs=[s.f, s.fc, s.contact_force[k], s.contact_init_pen[k]], device=m.device)
 
     def constraint_forces(self, s: State) -> None:
         """Penalty joints and spotwelds (node-pair springs, kernels/constraints.py)."""

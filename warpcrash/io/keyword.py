@@ -1108,7 +1108,8 @@ def _control_shell(c: Ctx) -> None:
 
 def _contact(c: Ctx) -> None:
     """*CONTACT_AUTOMATIC_SINGLE_SURFACE / _NODES_TO_SURFACE: card 1 SSID MSID SSTYP MSTYP, card 2 FS
-    FD DC VC VDC, card 3 SFS SFM, optional card A SOFT SOFSCL (LS-DYNA's default SOFT is 0)."""
+    FD DC VC VDC, card 3 SFS SFM, optional card A SOFT SOFSCL (LS-DYNA's default SOFT is 0), card B
+    (skipped), card C IGAP IGNORE."""
     k0 = 1 if c.option == "ID" else 0
     c.need(k0 + 2)
     cid = c.ints(0, ["cid"])[0] if c.option == "ID" else len(c.r.b.contacts) + 1
@@ -1126,7 +1127,12 @@ def _contact(c: Ctx) -> None:
         soft, sofscl = int(soft_in), sofscl_in or 0.1
     if soft == 2:
         raise InputError(f"{c.where(c.cards[k0 + 3])}: SOFT = 2 (segment based) is not supported yet (0 or 1)")
-    opts = dict(friction=fs, fd=fd, dc=dc, vdc=vdc, soft=soft, sofscl=sofscl, sfs=sfs, sfm=sfm)
+    ignore = 0
+    if len(c.cards) > k0 + 5 and c.cards[k0 + 5].text.strip():  # optional card B is skipped, C: IGRAP IGNORE
+        ignore = c.ints(k0 + 5, ["igap", "ignore"], [0, 0])[1]
+        if ignore not in (0, 1):
+            raise InputError(f"{c.where(c.cards[k0 + 5])}: IGNORE = {ignore} is not supported (0 or 1)")
+    opts = dict(friction=fs, fd=fd, dc=dc, vdc=vdc, soft=soft, sofscl=sofscl, sfs=sfs, sfm=sfm, ignore=ignore)
     tr, b = c.tr, c.r.b
     card = c.cards[k0]
 

@@ -92,11 +92,15 @@ def contact_nodes_to_segments(
     fd: float,
     dc: float,
     vdc: float,
+    ignore: int,
     f: wp.array(dtype=wp.vec3),
     fc: wp.array(dtype=wp.vec3),
     slave_force: wp.array(dtype=wp.vec3),
+    init_pen: wp.array(dtype=float),
 ):
-    """Penalty force on each slave node from its nearest penetrated segment."""
+    """Penalty force on each slave node from its nearest penetrated segment. IGNORE = 1: the
+    penetration a node starts with (init_pen < 0: not yet measured) is tolerated and shrinks as the
+    node backs out; only penetration beyond it is pushed back (LS-DYNA *CONTACT card C IGNORE)."""
     i = wp.tid()
     n = slave_nodes[i]
     slave_force[i] = wp.vec3()
@@ -170,6 +174,14 @@ def contact_nodes_to_segments(
             best_pen = pen
             best_nrm = dirn
             best_w = wv
+    if ignore != 0:
+        if init_pen[i] < 0.0:
+            init_pen[i] = best_pen
+        elif best_pen < init_pen[i]:
+            init_pen[i] = best_pen
+        best_pen = best_pen - init_pen[i]
+        if best_pen <= 0.0:
+            return
     if best < 0:
         return
     # penalty stiffness: SOFT = 1 from the masses and the time step, SOFT = 0 from the bulk modulus

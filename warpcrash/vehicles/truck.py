@@ -77,8 +77,10 @@ TYRE = dict(ro=1.5e-6, e=0.3, pr=0.45)  # E, nu from the seed; rubber + cords ~1
 THICKNESS = dict(cab=1.0, window=5.0, flatbed=3.0, bumper=4.0, tyre=20.0, radiator=2.0, oil_pan=2.0, rigid=2.0)
 
 # Fixed component masses [kg] of parts the report models as rigid without a mass parameter:
-# typical values for a 12 t two-axle truck (the report gives none).
-COMPONENT_MASS = dict(rear_axle=820.0, front_knuckle=90.0, rim_front=45.0, rim_rear=45.0)
+# typical values for a 12 t two-axle truck (the report gives none). The rear axle (with
+# differential, hubs and brakes; 600-800 kg on trucks of this class) is the closure term: 700 kg
+# makes the default vehicle the seed's 9600 kg test vehicle (tab. 1).
+COMPONENT_MASS = dict(rear_axle=700.0, front_knuckle=90.0, rim_front=45.0, rim_rear=45.0)
 REAR_TYRES_DUAL = True  # N3D rear axles run twin tyres: one wheel of twice the width
 
 
@@ -341,7 +343,7 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
     top = np.abs(cc[:, 2] - cab_hi[2]) < 1e-6  # crowned roof (a flat 1 mm sheet sags under its own weight)
     cc[top, 2] += CAB_ROOF_CROWN * (1.0 - (2.0 * cc[top, 1] / CAB_WIDTH) ** 2)
     X = cc[cq].mean(axis=1)
-    win = (X[:, 0] < CAB_X[0] + 1.0) & (X[:, 2] > zc0 + 0.45 * CAB_HEIGHT)  # upper front face
+    win = (X[:, 0] < CAB_X[0] + 1.0) & (X[:, 2] > zc0 + 0.45 * CAB_HEIGHT) & (np.abs(X[:, 1]) < 0.4 * CAB_WIDTH)  # A-pillars stay
     p_cab = part("cab", "cab", shell_sec(THICKNESS["cab"]), mat("steel2", "plastic", m=STEEL2), hg=hg)
     cab_nodes, _ = M.shells(p_cab, cc, cq[~win])
     wq = cq[win]
@@ -354,6 +356,14 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
         if int(u) in cab_used:
             weld(win_nodes[k], cab_nodes[int(u)], sn=20.0, ss=20.0)
     floor = [int(cab_nodes[i]) for i in range(len(cc)) if abs(cc[i, 2] - zc0) < 1e-6 and i in cab_used]
+    # cab floor frame: a longitudinal beam on each floor node row over the rails (mounts and point
+    # masses sit on it; a bare 1 mm floor sags between the mounts)
+    p_cff = part("cab floor frame", "cab", beam_sec("box", (60.0, 80.0, 3.0)), mat("steel2", "plastic", m=STEEL2))
+    fl_xyz = np.array([M.xyz[n] for n in floor])
+    for s in (-1, 1):
+        yrow = fl_xyz[np.argmin(np.abs(fl_xyz[:, 1] - s * yw)), 1]
+        row = [floor[i] for i in np.argsort(fl_xyz[:, 0]) if abs(fl_xyz[i, 1] - yrow) < 1e-6]
+        M.beams(p_cff, row, (0.0, 0.0, 1.0))
     p_mount = part("cab mounts front", "mounts", beam_sec("box", (60.0, 60.0, 4.0)), mat("holder", "plastic", m=HOLDER))
     p_mount_r = part("cab mounts rear", "mounts", beam_sec("box", (60.0, 60.0, 4.0)),
                      mat("cab rear mount", "plastic", m=dict(HOLDER, fail=p["CABATEPS"])))
@@ -366,9 +376,9 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
             weld(post[0], top)
             weld(post[1], cn)
     eid_mass = first_id * 1000 + 500
-    # six point masses (seats, dashboard, ...) on the floor's edges, where the side walls carry them
-    for k, (fx, fy) in enumerate([(0.2, -0.5), (0.2, 0.5), (0.5, -0.5), (0.5, 0.5), (0.8, -0.5), (0.8, 0.5)]):
-        target = np.array([CAB_X[0] + fx * (CAB_X[1] - CAB_X[0]), fy * CAB_WIDTH, zc0])
+    # six point masses (seats, dashboard, ...) on the floor over the rails, front, middle and rear
+    for k, (xm, fy) in enumerate([(x, s) for x in (CAB_X[0] + 200.0, 0.5 * sum(CAB_X), CAB_X[1] - 100.0) for s in (-1, 1)]):
+        target = np.array([xm, fy * yw, zc0])
         b.add_mass(eid_mass + k, M.nearest(floor, target), p["CABADMAS"] / 6.0)
     T.points["cab"] = M.nearest(cab_nodes, np.array([CAB_X[0], 0.0, zc0 + CAB_HEIGHT]))
 
@@ -654,11 +664,16 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
     b.add_history_nodes(list(T.points.values()))
     # ---- part sets (seed): all tyres, parts to crash, contact parts
     T.sets["tyres"] = b.add_part_set(first_id * 1000 + 901, T.tyre_parts)
+    # mechanism parts built inside one another (axle bar in the knuckles, dummy axle ends, guides)
+    # stay out of the contact: they would start interpenetrated
+    mech = {pid for name, pid in T.parts.items() if name.startswith(("knuckle", "front axle", "axle guide", "engine cover"))}
     shells_parts = [pid for pid, pt in b.parts.items() if pid >= first_id and b.sections[pt.secid]["kind"] in ("shell", "solid")
-                    and pid not in T.tyre_parts]
+                    and pid not in T.tyre_parts and pid not in mech]
     T.sets["crash"] = b.add_part_set(first_id * 1000 + 902, shells_parts)
+    T.contact_parts = shells_parts + T.tyre_parts
     if self_contact:
-        b.add_contact(first_id * 1000 + 1, "single_surface", parts=shells_parts + T.tyre_parts, friction=0.3)
+        # IGNORE 1: parts joined by welds and shared edges start within each other's thickness
+        b.add_contact(first_id * 1000 + 1, "single_surface", parts=T.contact_parts, friction=0.3, ignore=1)
     return T
 
 
