@@ -78,9 +78,9 @@ THICKNESS = dict(cab=1.0, window=5.0, flatbed=3.0, bumper=4.0, tyre=20.0, radiat
 
 # Fixed component masses [kg] of parts the report models as rigid without a mass parameter:
 # typical values for a 12 t two-axle truck (the report gives none). The rear axle (with
-# differential, hubs and brakes; 600-800 kg on trucks of this class) is the closure term: 700 kg
+# differential, hubs and brakes; 600-800 kg on trucks of this class) is the closure term: 605 kg
 # makes the default vehicle the seed's 9600 kg test vehicle (tab. 1).
-COMPONENT_MASS = dict(rear_axle=700.0, front_knuckle=90.0, rim_front=45.0, rim_rear=45.0)
+COMPONENT_MASS = dict(rear_axle=605.0, front_knuckle=90.0, rim_front=45.0, rim_rear=45.0)
 REAR_TYRES_DUAL = True  # N3D rear axles run twin tyres: one wheel of twice the width
 
 
@@ -177,6 +177,13 @@ class _Mesher:
         self.b.add_beams(eids, pid, conn, np.asarray(orientation, float))
         return eids
 
+    def legs(self, pid, apex, bases, orientation):
+        """Beams from each base node to the one apex node: a triangulated (tripod or V) support.
+        A single post on a shell node is a pin (shells have no drilling stiffness) and a set of
+        parallel posts is a mechanism."""
+        for bn in bases:
+            self.beams(pid, [int(bn), int(apex)], orientation)
+
     def line(self, p0, p1, n):
         p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
         return self.nodes(p0 + np.linspace(0.0, 1.0, n + 1)[:, None] * (p1 - p0))
@@ -250,7 +257,7 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
             sec_of[key] = b.add_section_beam(ids.pid() + 20000, shape, dims)
         return sec_of[key]
 
-    hg = b.add_hourglass(ids.pid() + 30000, ihq=4, qm=0.05)
+    hg = b.add_hourglass(ids.pid() + 30000, ihq=4, qm=0.1)
     xf = FRONT_OVERHANG
     xr = xf + p["WHBASE"]
     T.axle_x = (xf, xr)
@@ -326,15 +333,21 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
     bed, _ = M.shells(p_bed, coords, quads)
     bed = bed.reshape(len(xb), len(ys))
     p_lon = part("flatbed longerons", "flatbed", beam_sec("box", (80.0, 100.0, 5.0)), mat("steel3", "plastic", m=STEEL3))
+    p_post = part("flatbed posts", "flatbed", beam_sec("box", (50.0, 50.0, 3.0)), mat("steel3", "plastic", m=STEEL3))
+    p_xb = part("flatbed cross-bearers", "flatbed", beam_sec("box", (40.0, 60.0, 2.0)), mat("steel3", "plastic", m=STEEL3))
+    for i in range(0, len(xb), 4):  # cross-bearers carry the plate's side overhangs
+        M.beams(p_xb, bed[i, :], (0.0, 0.0, 1.0))
     for s in (-1, 1):
         j = int(np.argmin(np.abs(ys - s * (yw - 0.5 * B))))
         M.beams(p_lon, bed[:, j], (0.0, 0.0, 1.0))
         for i, x in enumerate(xb):  # longeron on the rail: one spotweld per station (no failure)
             top = rail_node(s, x, "flange_in_top")
-            post = M.line(M.xyz[int(bed[i, j])], M.xyz[top] + np.array([0.0, 0.0, 0.0]), 1)
-            M.beams(p_lon, post, (1.0, 0.0, 0.0))
+            post = M.line(M.xyz[int(bed[i, j])], M.xyz[top], 1)
+            M.beams(p_post, post, (1.0, 0.0, 0.0))
             weld(post[0], bed[i, j])
             weld(post[1], top)
+            if i + 1 < len(xb):  # diagonal to the next station: the posts form a truss, not a parallelogram
+                M.beams(p_post, [post[0], rail_node(s, xb[i + 1], "flange_in_top")], (0.0, 1.0, 0.0))
 
     # ---- cab: shell box on four mounts, windshield on failing spotwelds, six point masses
     zc0 = z1 + CAB_FLOOR_GAP
@@ -371,10 +384,10 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
         for s in (-1, 1):
             top = rail_node(s, x, "flange_in_top")
             cn = M.nearest(floor, M.xyz[top] + np.array([0.0, 0.0, CAB_FLOOR_GAP]))
-            post = M.line(M.xyz[top], M.xyz[cn], 1)
-            M.beams(pid_, post, (1.0, 0.0, 0.0))
-            weld(post[0], top)
-            weld(post[1], cn)
+            apex = M.nodes([M.xyz[cn]])[0]
+            dx = xs[1] - xs[0]
+            M.legs(pid_, apex, [top, rail_node(s, x - dx, "top"), rail_node(s, x + dx, "top")], (1.0, 0.0, 0.0))
+            weld(apex, cn)
     eid_mass = first_id * 1000 + 500
     # six point masses (seats, dashboard, ...) on the floor over the rails, front, middle and rear
     for k, (xm, fy) in enumerate([(x, s) for x in (CAB_X[0] + 200.0, 0.5 * sum(CAB_X), CAB_X[1] - 100.0) for s in (-1, 1)]):
@@ -400,13 +413,9 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
     xu = x_rail[1] - 50.0
     bar = M.line((xu, -0.5 * CAB_WIDTH + 100.0, p["RBMPZPOS"]), (xu, 0.5 * CAB_WIDTH - 100.0, p["RBMPZPOS"]), M.n(CAB_WIDTH, 4))
     M.beams(p_rub, bar, (0.0, 0.0, 1.0))
-    for s in (-1, 1):
-        top = rail_node(s, xu, "bottom")
+    for s in (-1, 1):  # a V of two hangers per rail (a single hanger would swing)
         foot = M.nearest(bar, np.array([xu, s * yw, p["RBMPZPOS"]]))
-        hang = M.line(M.xyz[foot], M.xyz[top], max(1, M.n(z0 - p["RBMPZPOS"])))
-        hang[0] = foot  # the hanger starts on the bar (its first new node stays unused)
-        M.beams(p_rub, hang, (1.0, 0.0, 0.0))
-        weld(hang[-1], top)
+        M.legs(p_rub, foot, [rail_node(s, xu, "bottom"), rail_node(s, xu - 2.0 * (xs[1] - xs[0]), "bottom")], (0.0, 1.0, 0.0))
 
     # ---- engine: rigid block + gearbox (merged), foam cover, radiator shells, oil pan, mounts
     rigid = mat("rigid", "rigid")
@@ -447,7 +456,8 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
             q = M.xyz[rn]
             inner = M.nodes([[q[0], s * (yw - B), q[2]]])
             b.add_extra_nodes(p_eng, inner)
-            M.beams(p_em, [inner[0], rn], (1.0, 0.0, 0.0))
+            dx = xs[1] - xs[0]
+            M.legs(p_em, inner[0], [rn, rail_node(s, q[0] - dx, "bottom"), rail_node(s, q[0] + dx, "bottom")], (1.0, 0.0, 0.0))
 
     # ---- axles, guides, knuckles, wheels, suspensions
     half_track = 0.5 * p["WHTRCK"]
