@@ -111,6 +111,37 @@ def test_shell_plates_meeting_at_50_m_s_do_not_pass(device):
     assert gaps[-1] > 0.5  # they bounced apart (elastic range at this speed is exceeded only locally)
 
 
+def test_single_surface_thickness_capped_at_40_percent_of_the_shortest_edge(tmp_path, device):
+    """A plate finer than it is thick (1 mm quads, t = 2 mm) drifting at 1 m/s in its own plane is
+    a rigid translation: no contact force may arise. With the full thickness (SSTHK = 1) every node
+    lies within t of its neighbours' segments and is pushed (nonzero rcforc); with LS-DYNA's default
+    cap (SSTHK = 0: 0.4 x 1 mm = 0.4 mm) the contact force is exactly zero and the plate keeps its
+    speed (with the full thickness the neighbours' pushes disrupt it: measured, it blows up). The
+    deck carries SSTHK (*CONTROL_CONTACT card 2) through a round trip."""
+    from warpcrash.io.keyword import read, write
+
+    def drifting(ssthk):
+        b = wc.ModelBuilder()
+        b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+        ids = plate(b, 1, 6, 6.0, 0.0, 1, 1, t=2.0)
+        b.set_initial_velocity(list(ids.ravel()), (1.0, 0.0, 0.0))
+        b.add_contact(1, "single_surface", parts=[1], ssthk=ssthk)
+        return b.finalize(device)
+
+    kept = {}
+    for ssthk in (0, 1):
+        model = drifting(ssthk)
+        assert model.contacts[0].seg_half_thick.numpy() == pytest.approx(0.2 if ssthk == 0 else 1.0)
+        _, s = run_sampled(model, 0.05, every=10)
+        v = s.v.numpy()
+        kept[ssthk] = bool(np.allclose(v[:, 0], 1.0, atol=1e-9) and np.allclose(v[:, 1:], 0.0, atol=1e-9))
+        if ssthk == 0:
+            assert np.abs(s.fc.numpy()).max() == 0.0
+    assert kept == {0: True, 1: False}
+    write(drifting(1), str(tmp_path / "t.k"))
+    assert read(str(tmp_path / "t.k")).finalize(device).contacts[0].seg_half_thick.numpy() == pytest.approx(1.0)
+
+
 def test_contact_input_errors():
     b = wc.ModelBuilder()
     with pytest.raises(wc.InputError, match=r"\*CONTACT 3: kind 'tied'"):

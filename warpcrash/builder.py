@@ -590,7 +590,7 @@ class ModelBuilder:
     def add_contact(self, cid: int, kind: str = "single_surface", parts=None, slave_nodes=None, master_parts=None,
                     friction: float = 0.0, sofscl: float = 0.1, fd: float | None = None, dc: float = 0.0,
                     vdc: float = 0.0, soft: int = 1, slsfac: float = 0.1, sfs: float = 1.0, sfm: float = 1.0,
-                    ignore: int = 0) -> int:
+                    ignore: int = 0, ssthk: int = 0) -> int:
         """Penalty contact: ``kind`` 'single_surface' (*CONTACT_AUTOMATIC_SINGLE_SURFACE: every node and
         segment of ``parts``) or 'nodes_to_surface' (*CONTACT_AUTOMATIC_NODES_TO_SURFACE: ``slave_nodes``
         (ids, {'set': sid}) against the segments of ``master_parts``). Segments: shell quads (both
@@ -599,7 +599,10 @@ class ModelBuilder:
         ``friction`` FS and ``fd`` FD (default FS) with decay ``dc`` DC [ms/mm]: mu = FD + (FS - FD)
         exp(-DC |v_rel|); ``vdc`` VDC viscous damping in percent of critical; ``soft`` 1 (SOFSCL
         m*/dt^2) or 0 (SLSFAC x SFS/SFM x bulk-modulus stiffness); ``ignore`` IGNORE 1 tolerates the
-        penetrations present at t = 0 (each slave node's shrinks as it backs out), 0 pushes them out."""
+        penetrations present at t = 0 (each slave node's shrinks as it backs out), 0 pushes them out.
+        ``ssthk`` (*CONTROL_CONTACT SSTHK): 0, a single surface's contact thickness of a shell is
+        min(t, 0.4 x its shortest edge), as LS-DYNA's, so that a mesh finer than its thickness does
+        not put each node in contact with its neighbours' segments; 1 the full shell thickness."""
         key = f"*CONTACT {cid}"
         if kind not in ("single_surface", "nodes_to_surface"):
             raise InputError(f"{key}: kind {kind!r} unknown (single_surface, nodes_to_surface)")
@@ -614,6 +617,8 @@ class ModelBuilder:
             raise InputError(f"{key}: SOFT = {soft} is not supported (0 or 1)")
         if ignore not in (0, 1):
             raise InputError(f"{key}: IGNORE = {ignore} is not supported (0 or 1)")
+        if ssthk not in (0, 1):
+            raise InputError(f"*CONTROL_CONTACT: SSTHK = {ssthk} is not supported (0 or 1)")
         if kind == "single_surface" and not parts:
             raise InputError(f"*CONTACT_AUTOMATIC_SINGLE_SURFACE {cid}: needs parts")
         if kind == "nodes_to_surface" and (slave_nodes is None or not master_parts):
@@ -623,7 +628,7 @@ class ModelBuilder:
                                   master=None if master_parts is None else [int(p) for p in master_parts],
                                   friction=float(friction), fd=float(fd), dc=float(dc), vdc=float(vdc), soft=int(soft),
                                   sofscl=float(sofscl), slsfac=float(slsfac), sfs=float(sfs), sfm=float(sfm),
-                                  ignore=int(ignore)))
+                                  ignore=int(ignore), ssthk=int(ssthk)))
         return cid
 
     def add_history_nodes(self, nids) -> None:
@@ -1224,13 +1229,31 @@ class ModelBuilder:
 
         out = []
         nn = len(node_ids)
-        shell_half = np.zeros(nn)
+        # contact thickness of each shell: t, or for a single surface with SSTHK = 0,
+        # min(t, 0.4 x shortest edge) (LS-DYNA); a node's half thickness is its shells' largest
+        sh_t_single = sh_t
         if len(sh_nodes):
-            np.maximum.at(shell_half, sh_nodes.reshape(-1), np.repeat(0.5 * sh_t, 4))
+            P = xyz[sh_nodes]
+            edges = np.linalg.norm(P - np.roll(P, -1, axis=1), axis=2)
+            edges = np.where(edges > 0.0, edges, np.inf)  # a triangle's collapsed edge n3 = n4
+            sh_t_single = np.minimum(sh_t, 0.4 * edges.min(axis=1))
+
+        def node_half(t):
+            half = np.zeros(nn)
+            if len(sh_nodes):
+                np.maximum.at(half, sh_nodes.reshape(-1), np.repeat(0.5 * t, 4))
+            return half
+
+        shell_half = node_half(sh_t)
         if len(bm_nodes):
             half_size = np.array([0.5 * max(self.sections[self.parts[int(p)].secid].get("dims", (0.0,))[:2])
                                   if self.sections[self.parts[int(p)].secid]["kind"] == "beam" else 0.0 for p in part_ids])
-            np.maximum.at(shell_half, bm_nodes.reshape(-1), np.repeat(half_size[bm_part], 2))
+            beam_half = np.zeros(nn)
+            np.maximum.at(beam_half, bm_nodes.reshape(-1), np.repeat(half_size[bm_part], 2))
+        else:
+            beam_half = np.zeros(nn)
+        shell_half = np.maximum(shell_half, beam_half)
+        shell_half_single = np.maximum(node_half(sh_t_single), beam_half)
         # SOFT = 0 stiffness of every shell and exterior solid face: K A / max diagonal (shells),
         # K A^2 / V (solids), K = E / (3 (1 - 2 nu)) the bulk modulus of the part's material
         bulk = np.zeros(len(part_ids))
@@ -1270,10 +1293,12 @@ class ModelBuilder:
                     raise InputError(f"*CONTACT {cid}: part {p} is not defined")
                 pidx.append(part_index[p])
             segs, half, two, elem, segk = [], [], [], [], []
+            capped = c["kind"] == "single_surface" and c.get("ssthk", 0) == 0
+            t_c, node_h = (sh_t_single, shell_half_single) if capped else (sh_t, shell_half)
             if len(sh_nodes):
                 sel = np.isin(sh_part, pidx)
                 segs.append(sh_nodes[sel])
-                half.append(0.5 * sh_t[sel])
+                half.append(0.5 * t_c[sel])
                 two.append(np.ones(int(sel.sum()), np.int32))
                 elem.append(np.nonzero(sel)[0])
                 segk.append(sh_k[sel])
@@ -1302,7 +1327,7 @@ class ModelBuilder:
                 slave = np.arange(nn) if c["slave"] is None else node_index(c["slave"], f"*CONTACT {cid}")
             P = xyz[seg]
             size = np.linalg.norm(P[:, 2] - P[:, 0], axis=1).max()
-            hmax = float(np.concatenate(half).max()) + float(shell_half[slave].max()) if len(slave) else 0.0
+            hmax = float(np.concatenate(half).max()) + float(node_h[slave].max()) if len(slave) else 0.0
             # reach: half a diagonal (centroid to the farthest point of a segment), the thickness
             # offsets, and a margin of half a diagonal for the motion between broad-phase rebuilds
             # (10 cycles: safe below ~5% of the wave speed, ~300 m/s relative in steel)
@@ -1314,7 +1339,7 @@ class ModelBuilder:
                 seg_k=wp.array((scale * c["sfm"] * np.concatenate(segk)).astype(np.float32), dtype=float, device=d),
                 slave_k=wp.array((scale * c["sfs"] * node_k[slave]).astype(np.float32), dtype=float, device=d),
                 slave_nodes=wp.array(slave.astype(np.int32), dtype=int, device=d),
-                slave_half_thick=wp.array(shell_half[slave].astype(np.float32), dtype=float, device=d),
+                slave_half_thick=wp.array(node_h[slave].astype(np.float32), dtype=float, device=d),
                 seg_nodes=wp.array(seg, dtype=int, device=d),
                 seg_half_thick=wp.array(np.concatenate(half).astype(np.float32), dtype=float, device=d),
                 seg_two_sided=wp.array(np.concatenate(two).astype(np.int32), dtype=int, device=d),

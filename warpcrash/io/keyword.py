@@ -1090,11 +1090,16 @@ def _rigidwall_geometric(c: Ctx) -> None:
 
 
 def _control_contact(c: Ctx) -> None:
-    """*CONTROL_CONTACT card 1 SLSFAC: the SOFT = 0 penalty scale of every contact (default 0.1)."""
+    """*CONTROL_CONTACT card 1 SLSFAC: the SOFT = 0 penalty scale of every contact (default 0.1);
+    card 2 SSTHK: 0 caps a single surface's shell contact thickness at 0.4 x the shortest edge."""
     if c.cards:
         slsfac = c.floats(0, ["slsfac"])[0]
         if slsfac:
             c.r.control_contact["slsfac"] = slsfac
+    if len(c.cards) > 1:  # card 2: USRSTR USRFRC NSBCS INTERM XPENE SSTHK
+        ssthk = c.mixed(1, [("usrstr", int, 10, 0), ("usrfrc", int, 10, 0), ("nsbcs", int, 10, 0), ("interm", int, 10, 0),
+                            ("xpene", float, 10, 4.0), ("ssthk", int, 10, 0)])[5]
+        c.r.control_contact["ssthk"] = ssthk
 
 
 def _control_shell(c: Ctx) -> None:
@@ -1150,6 +1155,7 @@ def _contact(c: Ctx) -> None:
 
     def apply():
         opts["slsfac"] = c.r.control_contact.get("slsfac", 0.1)  # *CONTROL_CONTACT may come later
+        opts["ssthk"] = c.r.control_contact.get("ssthk", 0)
         if c.name.endswith("SINGLE_SURFACE"):
             parts = list(b.parts) if ssid == 0 else parts_of(ssid, sstyp if sstyp else 2, "SSID")
             if not parts:

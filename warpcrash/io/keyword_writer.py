@@ -237,8 +237,14 @@ def write(model, path: str) -> None:
     slsfac = {con["slsfac"] for con in b.contacts}
     if len(slsfac) > 1:
         raise InputError("*CONTROL_CONTACT: contacts with different SLSFAC cannot share one deck")
-    if slsfac and slsfac != {0.1}:
-        out += ["*CONTROL_CONTACT\n", _row(slsfac.pop())]
+    ssthk = {con.get("ssthk", 0) for con in b.contacts if con["kind"] == "single_surface"}
+    if len(ssthk) > 1:
+        raise InputError("*CONTROL_CONTACT: single surface contacts with different SSTHK cannot share one deck")
+    ssthk = ssthk.pop() if ssthk else 0
+    if (slsfac and slsfac != {0.1}) or ssthk:
+        out += ["*CONTROL_CONTACT\n", _row(slsfac.pop() if slsfac else 0.1)]
+        if ssthk:
+            out += [_row(0, 0, 0, 0, 4.0, ssthk)]
     for con in b.contacts:
         if con["kind"] == "single_surface":
             sid = set_id[0]

@@ -570,19 +570,20 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
             tq = np.stack([g[:-1, :].ravel(), g[1:, :].ravel(), g[1:, j2].ravel(), g[:-1, j2].ravel()], 1)
             # beads are the rim's nodes (first and last rings), the rest new
             tn = np.concatenate([rim_n[:n_around], M.nodes(tc[n_around:-n_around]), rim_n[n_around:]])
-            teids = ids.elems(len(tq))
-            b.add_shells(teids, p_tyre, tn[tq])
-            # pressure pushes against the normal: the quads' normals point inward; 850 kPa outward
+            # pressure pushes against the normal: orient every quad inward, so 850 kPa acts outward
             X = tc[tq]
             nrm = np.cross(X[:, 2] - X[:, 0], X[:, 3] - X[:, 1])
             rad = X.mean(1) - np.array([xa, wy, R])
             rad[:, 1] = np.where(np.abs(X.mean(1)[:, 1] - wy) > 0.5 * width - 1.0, X.mean(1)[:, 1] - wy, 0.0)
-            sign = np.sign(np.einsum("ij,ij->i", nrm, rad))
-            if np.any(sign > 0):  # orient every tyre quad inward (pressure then acts outward)
-                bad = sign > 0
-                conn = tn[tq]
-                conn[bad] = conn[bad][:, ::-1]
-                b._sh_conn[-1] = conn
+            conn = tn[tq]
+            outward = np.einsum("ij,ij->i", nrm, rad) > 0.0
+            conn[outward] = conn[outward][:, ::-1]
+            # triangles (n3 = n4): a one-point quad's hourglass modes have no stiffness against the
+            # follower pressure's load stiffness (~p h per node against ~qm G t^3 / h^2), which at
+            # coarse meshes lets the tyre wrinkle and balloon; constant-strain triangles have no such mode
+            conn = np.concatenate([conn[:, [0, 1, 2, 2]], conn[:, [0, 2, 3, 3]]])
+            teids = ids.elems(len(conn))
+            b.add_shells(teids, p_tyre, conn)
             b.add_shell_pressure(shells=teids, lcid=lc_p, scale=TYRE_PRESSURE)
             centre_w = np.array([xa, wy, R])
             w_side = M.nodes([centre_w, centre_w + (0, s * 150.0, 0)])
