@@ -38,3 +38,35 @@ def test_pressurised_sphere_hoop_stress(device):
     snap = energy_snapshot(model, s)
     assert snap.external_work > 0.0
     assert abs(snap.total / snap.external_work - 1.0) < 0.01
+
+
+def test_coarse_pressurised_membrane_triangles_stay_put(device):
+    """A tyre-like membrane (R 450, t 20, E 0.3 GPa, nu 0.45, 850 kPa) on a coarse mesh (192
+    degenerate-quad triangles, ~320 mm sides) stays at the membrane solution for 1.5 s: radius
+    growth p R^2 (1 - nu) / (2 E t) = 7.9 mm within 5% (faceting of the coarse mesh), energy ratio
+    within 1%. Why the truck's tyres are triangles: the same sphere in 96 one-point quads with
+    stiffness hourglass control (qm 0.1) balloons after ~1.2 s (measured: radius +8 mm -> +17 mm,
+    hourglass energy 100 J -> 2.3 kJ), because the follower pressure's load stiffness (~p h per
+    node) exceeds the hourglass stiffness (~qm G t^3 / h^2) at this element size; a constant-strain
+    triangle has no hourglass mode to lose."""
+    R, t, p, E, nu = 450.0, 20.0, 8.5e-4, 0.3, 0.45
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, 1.1e-6, E, nu)
+    b.add_section_shell(1, t, nip=2)
+    b.add_part(1, 1, 1)
+    xyz, quads = shell_sphere(R, 4)
+    nids = np.arange(1, len(xyz) + 1)
+    b.add_nodes(nids, xyz)
+    q = nids[quads]
+    tri = np.concatenate([q[:, [0, 1, 2, 2]], q[:, [0, 2, 3, 3]]])
+    b.add_shells(np.arange(1, len(tri) + 1), 1, tri)
+    lc = b.add_curve(1, [0.0, 20.0, 1e6], [0.0, 1.0, 1.0])
+    b.add_shell_pressure(parts=[1], lcid=lc, scale=-p)
+    model = b.finalize(device)
+    growth = []
+    _, s = run_sampled(model, 1500.0, every=500,
+                       sample=lambda s, tt: growth.append(np.linalg.norm(s.x.numpy(), axis=1).mean() - R) if tt > 100.0 else None)
+    expected = p * R * R * (1.0 - nu) / (2.0 * E * t)
+    assert abs(min(growth) / expected - 1.0) < 0.05 and abs(max(growth) / expected - 1.0) < 0.05
+    snap = energy_snapshot(model, s)
+    assert abs(snap.total / snap.external_work - 1.0) < 0.01
