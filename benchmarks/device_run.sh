@@ -17,7 +17,7 @@ for st in "$@"; do
               -k "not cli and not deck and not round_trip and not replay and not usd and not rerun" ;;
     checks) timeout 400 python3 benchmarks/gpu_checks.py --device cuda ;;
     bench)  timeout 400 python3 benchmarks/bench_cycle.py --kinds hex,shell --sizes 10000,100000,1000000,2000000 ;;
-    tube)   timeout 300 python3 benchmarks/bench_cycle.py --kinds tube --sizes 20000,200000 ;;
+    tube)   timeout 420 python3 benchmarks/bench_cycle.py --kinds tube --sizes 20000,200000 --precrush 0.5 ;;
     fine)   timeout 500 python3 benchmarks/gpu_checks.py --device cuda --h 1.25 --repeat-end 0.5 ;;
     *) echo "unknown stage $st" ;;
   esac > "$OUT/$st.log" 2>&1
