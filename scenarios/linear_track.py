@@ -2,7 +2,8 @@
 road with friction 0.3, gravity on. The vehicle should travel 41.7 m straight, keep its speed and
 stay within its suspension stoppers. Measurement points as in scenarios/idle.py.
 
-Status: runnable; not yet validated against the seed's numbers (issue 9 notes).
+Status (coarse mesh, no self contact): 41.4 m travelled, speed loss under 1.5%, energy ratio within
+1%, but a lateral drift of 0.3-0.8 m (limit 0.1 m): not yet validated (docs/TRUCK.md, Findings).
 Run: ``warpcrash run scenarios/linear_track.py``.
 """
 from __future__ import annotations
