@@ -54,7 +54,9 @@ def test_parameter_deck_reads_back(tmp_path):
     the keyword reader to the same values."""
     p = TruckParameters(VELKMH=100.0, WHBASE=4200.0)
     (tmp_path / "Parameters.k").write_text(p.parameter_deck())
-    r = wc.io.keyword.DeckReader()
+    from warpcrash.io.keyword import DeckReader
+
+    r = DeckReader()
     r.read(str(tmp_path / "Parameters.k"))
     for q in PARAMETERS:
         assert np.isclose(r.globals[q.name.lower()], p[q.name]), q.name

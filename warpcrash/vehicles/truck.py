@@ -581,7 +581,10 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
             # triangles (n3 = n4): a one-point quad's hourglass modes have no stiffness against the
             # follower pressure's load stiffness (~p h per node against ~qm G t^3 / h^2), which at
             # coarse meshes lets the tyre wrinkle and balloon; constant-strain triangles have no such mode
-            conn = np.concatenate([conn[:, [0, 1, 2, 2]], conn[:, [0, 2, 3, 3]]])
+            # the merged node n3 = n4 of each triangle off the rim's rigid bead rings
+            last = np.arange(len(conn)) // n_around == npf - 2
+            conn = np.concatenate([np.where(last[:, None], conn[:, [1, 2, 3, 3]], conn[:, [3, 0, 1, 1]]),
+                                   np.where(last[:, None], conn[:, [1, 3, 0, 0]], conn[:, [3, 1, 2, 2]])])
             teids = ids.elems(len(conn))
             b.add_shells(teids, p_tyre, conn)
             b.add_shell_pressure(shells=teids, lcid=lc_p, scale=TYRE_PRESSURE)
