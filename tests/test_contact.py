@@ -334,3 +334,28 @@ def test_beam_nodes_are_single_surface_slaves(device):
     zmin = []
     run_sampled(model, 3.0, every=20, sample=lambda s, t: zmin.append(s.x.numpy()[bi, 2].min()))
     assert min(zmin) > 5.5 - 0.05 * 5.0
+
+
+def test_candidate_overflow_is_reported(tmp_path, device, monkeypatch):
+    """The broad phase keeps CONTACT_CANDIDATES segments per slave node; a node with more is
+    counted and the run says so (summary and a warning) instead of silently missing contacts.
+    With a limit of 2 the 50 m/s plates above overflow; with the default 64 they do not."""
+    import warpcrash.solver as solver_mod
+
+    def plates():
+        b = wc.ModelBuilder()
+        b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+        a = plate(b, 1, 8, 40.0, 0.0, 1, 1)
+        c = plate(b, 2, 7, 40.0, 4.0, 1000, 1000)
+        b.set_initial_velocity(list(a.ravel()), (0.0, 0.0, 25.0))
+        b.set_initial_velocity(list(c.ravel()), (0.0, 0.0, -25.0))
+        b.add_contact(1, "single_surface", parts=[1, 2])
+        b.controls.end_time = 0.05
+        return b.finalize(device)
+
+    r = wc.simulate(plates(), str(tmp_path / "a"))
+    assert "contact_candidate_overflow" not in r.summary
+    monkeypatch.setattr(solver_mod, "CONTACT_CANDIDATES", 2)
+    with pytest.warns(UserWarning, match="CONTACT_CANDIDATES = 2"):
+        r = wc.simulate(plates(), str(tmp_path / "b"))
+    assert r.summary["contact_candidate_overflow"][1] > 0

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import sys
+import warnings
 import time as _time
 from dataclasses import dataclass
 
@@ -129,6 +130,13 @@ def simulate(model: Model, out_dir: str, end_time: float | None = None, progress
         "message": message,
         "units": vars(model.units),
     }
+    overflow = solver.contact_overflow.numpy()[: len(model.contacts)]
+    if overflow.any():  # a slave node had more candidate segments than the broad phase keeps
+        summary["contact_candidate_overflow"] = {int(c.cid): int(n) for c, n in zip(model.contacts, overflow)}
+        cap = solver.contact_candidate_limit
+        warnings.warn(f"contact: more candidate segments than CONTACT_CANDIDATES = {cap} per slave node "
+                      f"(node-rebuilds by *CONTACT id: {summary['contact_candidate_overflow']}); nearest "
+                      f"contacts may have been missed: refine the coarse segments or raise the limit")
     writer.close(summary)
     if progress:
         print(f"{message}: {cycles} cycles, t = {t:.6g} {model.units.time}, {wall:.2f} s wall", file=sys.stderr)

@@ -14,7 +14,7 @@ import warp as wp
 
 from .kernels.beam import beam_forces
 from .kernels.constraints import joint_pair_forces, joint_stiffness_torques, spotweld_forces
-from .kernels.contact import contact_nodes_to_segments, segment_centroids
+from .kernels.contact import contact_candidates, contact_nodes_to_segments, segment_centroids
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import shell_bt_forces
 from .kernels.nodes import node_update
@@ -27,6 +27,7 @@ from .model import Model, State
 
 DT_LEVEL_WIDTHS = (16384, 128)  # threads of each reduction level (elements -> 16384 -> 128 -> 1)
 CONTACT_REBUILD_CYCLES = 10  # broad-phase rebuild interval (the reach covers the motion meanwhile)
+CONTACT_CANDIDATES = 64  # segments kept per slave node at a rebuild (more: counted in contact_overflow)
 
 
 class ExplicitSolver:
@@ -45,11 +46,18 @@ class ExplicitSolver:
         self._moving_walls = bool(len(model.wall_ids)) and bool((model.wall_mass.numpy() > 0.0).any())
         self._grids = []
         self._centroids = []
+        self._cands = []
+        self.contact_candidate_limit = CONTACT_CANDIDATES
         for c in model.contacts:
             nseg = c.seg_nodes.shape[0]
+            ns = c.slave_nodes.shape[0]
             dim = int(max(8, min(128, round(nseg ** (1.0 / 3.0) * 2))))
             self._grids.append(wp.HashGrid(dim, dim, dim, device=model.device))
             self._centroids.append(wp.zeros(nseg, dtype=wp.vec3, device=model.device))
+            self._cands.append((wp.zeros((ns, self.contact_candidate_limit), dtype=int, device=model.device),
+                                wp.zeros(ns, dtype=int, device=model.device)))
+        # per interface: slave nodes that had more candidates than CONTACT_CANDIDATES (summed over rebuilds)
+        self.contact_overflow = wp.zeros(max(len(model.contacts), 1), dtype=int, device=model.device)
 
     # ------------------------------------------------------------------ stages
     def element_forces(self, s: State) -> None:
@@ -109,12 +117,16 @@ class ExplicitSolver:
             )
 
     def rebuild_contact(self, s: State) -> None:
-        """Broad phase: hash grids over the segment centroids (between blocks of cycles)."""
+        """Broad phase (between blocks of cycles): hash grids over the segment centroids, then each
+        slave node's candidate segments within the reach, which the cycles until the next rebuild test."""
         m = self.model
-        for c, grid, cen in zip(m.contacts, self._grids, self._centroids):
+        for k, (c, grid, cen, (cand, count)) in enumerate(zip(m.contacts, self._grids, self._centroids, self._cands)):
             wp.launch(segment_centroids, c.seg_nodes.shape[0], inputs=[c.seg_nodes, s.x, wp.vec3d(*c.origin)],
                       outputs=[cen], device=m.device)
             grid.build(cen, c.radius)
+            wp.launch(contact_candidates, c.slave_nodes.shape[0],
+                      inputs=[grid.id, wp.vec3d(*c.origin), float(c.radius), c.slave_nodes, c.seg_nodes, cen, s.x],
+                      outputs=[cand, count, self.contact_overflow[k:k + 1]], device=m.device)
 
     def contact_forces(self, s: State) -> None:
         """Penalty contact forces of every interface (added to f and to the contact array fc)."""
@@ -122,10 +134,10 @@ class ExplicitSolver:
         if not m.contacts:
             return
         s.fc.zero_()
-        for k, (c, grid) in enumerate(zip(m.contacts, self._grids)):
+        for k, (c, (cand, count)) in enumerate(zip(m.contacts, self._cands)):
             wp.launch(contact_nodes_to_segments, c.slave_nodes.shape[0],
-                      inputs=[grid.id, wp.vec3d(*c.origin), float(c.radius), c.slave_nodes, c.slave_half_thick, c.seg_nodes,
-                              c.seg_half_thick, c.seg_two_sided, c.seg_elem, self._centroids[k], c.seg_k, c.slave_k,
+                      inputs=[cand, count, c.slave_nodes, c.slave_half_thick, c.seg_nodes,
+                              c.seg_half_thick, c.seg_two_sided, c.seg_elem, c.seg_k, c.slave_k,
                               s.failed, s.sh_failed, m.mass, m.bc_mask, s.x, s.v, s.dt,
                               int(c.soft), float(c.sofscl), float(c.friction), float(c.fd), float(c.dc), float(c.vdc),
                               int(c.ignore)],

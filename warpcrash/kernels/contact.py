@@ -66,17 +66,44 @@ def segment_centroids(seg_nodes: wp.array2d(dtype=int), x: wp.array(dtype=wp.vec
 
 
 @wp.kernel
+def contact_candidates(grid: wp.uint64, origin: wp.vec3d, radius: float, slave_nodes: wp.array(dtype=int),
+                       seg_nodes: wp.array2d(dtype=int), centroid: wp.array(dtype=wp.vec3), x: wp.array(dtype=wp.vec3d),
+                       cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int), overflow: wp.array(dtype=int)):
+    """Broad phase, once per rebuild: the segments whose centroid lies within the reach of each
+    slave node (not its own segments), at most cand.shape[1] of them; a node with more counts
+    once in overflow (reported after the run: raise CONTACT_CANDIDATES)."""
+    i = wp.tid()
+    n = slave_nodes[i]
+    p = wp.vec3(x[n] - origin)
+    q = wp.hash_grid_query(grid, p, radius)
+    s = int(0)
+    c = int(0)
+    cap = cand.shape[1]
+    while wp.hash_grid_query_next(q, s):
+        if n == seg_nodes[s, 0] or n == seg_nodes[s, 1] or n == seg_nodes[s, 2] or n == seg_nodes[s, 3]:
+            continue
+        # the grid's cells are cubes of the reach: keep only centroids within it
+        if wp.length_sq(centroid[s] - p) > radius * radius:
+            continue
+        if c < cap:
+            cand[i, c] = s
+        c += 1
+    if c > cap:
+        wp.atomic_add(overflow, 0, 1)
+        c = cap
+    cand_count[i] = c
+
+
+@wp.kernel
 def contact_nodes_to_segments(
-    grid: wp.uint64,
-    origin: wp.vec3d,
-    radius: float,
+    cand: wp.array2d(dtype=int),
+    cand_count: wp.array(dtype=int),
     slave_nodes: wp.array(dtype=int),
     slave_half_thick: wp.array(dtype=float),
     seg_nodes: wp.array2d(dtype=int),
     seg_half_thick: wp.array(dtype=float),
     seg_two_sided: wp.array(dtype=int),
     seg_elem: wp.array(dtype=int),
-    centroid: wp.array(dtype=wp.vec3),
     seg_k: wp.array(dtype=float),
     slave_k: wp.array(dtype=float),
     hex_failed: wp.array(dtype=int),
@@ -109,23 +136,16 @@ def contact_nodes_to_segments(
     if h <= 0.0 or ms <= 0.0:
         return
     xn = x[n]
-    p = wp.vec3(xn - origin)
     best = int(-1)
     best_pen = float(0.0)
     best_nrm = wp.vec3()
     best_w = wp.vec4()
-    q = wp.hash_grid_query(grid, p, radius)
-    s = int(0)
-    while wp.hash_grid_query_next(q, s):
+    for j in range(cand_count[i]):
+        s = cand[i, j]
         a0 = seg_nodes[s, 0]
         a1 = seg_nodes[s, 1]
         a2 = seg_nodes[s, 2]
         a3 = seg_nodes[s, 3]
-        if n == a0 or n == a1 or n == a2 or n == a3:
-            continue
-        # the grid's cells are cubes of the reach: keep only centroids within it
-        if wp.length_sq(centroid[s] - p) > radius * radius:
-            continue
         # eroded elements leave the surface (seg_elem: shell index, or -1 - hex index)
         el = seg_elem[s]
         if el >= 0:
