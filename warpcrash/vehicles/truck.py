@@ -204,6 +204,44 @@ def _plastic(b, mid, m, scale_e=1.0, scale_y=1.0):
     return mid
 
 
+def tyre_mesh(centre, R: float, r_rim: float, width: float, n_around: int, n_width: int):
+    """Rim band and pressurised tyre of one wheel about the y axis through ``centre``.
+
+    Returns (rim coordinates, rim quads, tyre coordinates, tyre triangles as degenerate quads);
+    the tyre's first and last n_around points are the rim's two rings (the beads). The profile
+    in (y, r): bead at r_rim -> sidewall -> tread (n_width elements) -> sidewall -> bead, built
+    at the unpressurised radius R0 = R / (1 + p R / (E t)), so that 850 kPa (membrane hoop strain
+    p R / (E t)) inflates the tread to R. Every element is oriented inward, so the positive
+    pressure acts outward. Triangles: a one-point quad's hourglass modes have no stiffness
+    against the follower pressure's load stiffness (~p h per node against ~qm G t^3 / h^2), which
+    at coarse meshes lets the tyre wrinkle and balloon; constant-strain triangles have no such
+    mode. Each triangle's merged node (n3 = n4, weight 1/2) lies off the rigid bead rings."""
+    xa, wy, zc = (float(c) for c in centre)
+    ang = 2.0 * np.pi * (np.arange(n_around) + 0.5) / n_around
+    ring = np.stack([np.cos(ang), np.sin(ang)], 1)
+    y0, y1 = wy - 0.5 * width, wy + 0.5 * width
+    rim_c = np.array([[xa + r_rim * c, y, zc + r_rim * sn] for y in (y0, y1) for c, sn in ring])
+    rim_q = np.array([[k, (k + 1) % n_around, n_around + (k + 1) % n_around, n_around + k] for k in range(n_around)])
+    R0 = R / (1.0 + TYRE_PRESSURE * R / (TYRE["e"] * THICKNESS["tyre"]))
+    yy = np.linspace(y0, y1, n_width + 1)
+    prof = [(y0, r_rim), (y0, 0.5 * (r_rim + R0))] + [(y, R0) for y in yy] + [(y1, 0.5 * (r_rim + R0)), (y1, r_rim)]
+    tc = np.array([[xa + r * c, y, zc + r * sn] for (y, r) in prof for c, sn in ring])
+    npf = len(prof)
+    g = np.arange(len(tc)).reshape(npf, n_around)
+    j2 = (np.arange(n_around) + 1) % n_around
+    tq = np.stack([g[:-1, :].ravel(), g[1:, :].ravel(), g[1:, j2].ravel(), g[:-1, j2].ravel()], 1)
+    X = tc[tq]
+    nrm = np.cross(X[:, 2] - X[:, 0], X[:, 3] - X[:, 1])
+    rad = X.mean(1) - np.array([xa, wy, zc])
+    rad[:, 1] = np.where(np.abs(X.mean(1)[:, 1] - wy) > 0.5 * width - 1.0, X.mean(1)[:, 1] - wy, 0.0)
+    outward = np.einsum("ij,ij->i", nrm, rad) > 0.0
+    tq[outward] = tq[outward][:, ::-1]
+    last = np.arange(len(tq)) // n_around == npf - 2
+    tri = np.concatenate([np.where(last[:, None], tq[:, [1, 2, 3, 3]], tq[:, [3, 0, 1, 1]]),
+                          np.where(last[:, None], tq[:, [1, 3, 0, 0]], tq[:, [3, 1, 2, 2]])])
+    return rim_c, rim_q, tc, tri
+
+
 def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, builder: ModelBuilder | None = None,
                 self_contact: bool = True, first_id: int = 1) -> Truck:
     """Build the truck into ``builder`` (a new one by default) with element size about ``h`` mm
@@ -549,42 +587,12 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
             p_tyre = part(f"tyre {wname}", "wheels", shell_sec(THICKNESS["tyre"], nip=2), mat("tyre", "elastic", m=TYRE))
             T.wheel_parts.append(p_rim)
             T.tyre_parts.append(p_tyre)
-            ang = 2.0 * np.pi * (np.arange(n_around) + 0.5) / n_around
-            ring = np.stack([np.cos(ang), np.sin(ang)], 1)
-            y0, y1 = wy - 0.5 * width, wy + 0.5 * width
-            nwid = M.n(width, 2)
-            yy = np.linspace(y0, y1, nwid + 1)
-            rim_c = np.array([[xa + r_rim * c, y, R + r_rim * sn] for y in (y0, y1) for c, sn in ring])
-            rim_q = np.array([[k, (k + 1) % n_around, n_around + (k + 1) % n_around, n_around + k] for k in range(n_around)])
+            rim_c, rim_q, tc, tq = tyre_mesh((xa, wy, R), R, r_rim, width, n_around, M.n(width, 2))
             rim_n, _ = M.shells(p_rim, rim_c, rim_q)
             b.set_rigid_part_mass(p_rim, COMPONENT_MASS["rim_front" if front else "rim_rear"] * width / TYRE_WIDTH)
-            # tyre profile in (y, r): bead y0 r_rim -> shoulder -> tread -> shoulder -> bead y1
-            # built at the unpressurised radius R0, so that 850 kPa (membrane hoop strain p R / (E t))
-            # inflates the tread to WHODIA
-            R0 = R / (1.0 + TYRE_PRESSURE * R / (TYRE["e"] * THICKNESS["tyre"]))
-            prof = [(y0, r_rim), (y0, 0.5 * (r_rim + R0))] + [(y, R0) for y in yy] + [(y1, 0.5 * (r_rim + R0)), (y1, r_rim)]
-            tc = np.array([[xa + r * c, y, R + r * sn] for (y, r) in prof for c, sn in ring])
-            npf = len(prof)
-            g = np.arange(len(tc)).reshape(npf, n_around)
-            j2 = (np.arange(n_around) + 1) % n_around
-            tq = np.stack([g[:-1, :].ravel(), g[1:, :].ravel(), g[1:, j2].ravel(), g[:-1, j2].ravel()], 1)
             # beads are the rim's nodes (first and last rings), the rest new
             tn = np.concatenate([rim_n[:n_around], M.nodes(tc[n_around:-n_around]), rim_n[n_around:]])
-            # pressure pushes against the normal: orient every quad inward, so 850 kPa acts outward
-            X = tc[tq]
-            nrm = np.cross(X[:, 2] - X[:, 0], X[:, 3] - X[:, 1])
-            rad = X.mean(1) - np.array([xa, wy, R])
-            rad[:, 1] = np.where(np.abs(X.mean(1)[:, 1] - wy) > 0.5 * width - 1.0, X.mean(1)[:, 1] - wy, 0.0)
             conn = tn[tq]
-            outward = np.einsum("ij,ij->i", nrm, rad) > 0.0
-            conn[outward] = conn[outward][:, ::-1]
-            # triangles (n3 = n4): a one-point quad's hourglass modes have no stiffness against the
-            # follower pressure's load stiffness (~p h per node against ~qm G t^3 / h^2), which at
-            # coarse meshes lets the tyre wrinkle and balloon; constant-strain triangles have no such mode
-            # the merged node n3 = n4 of each triangle off the rim's rigid bead rings
-            last = np.arange(len(conn)) // n_around == npf - 2
-            conn = np.concatenate([np.where(last[:, None], conn[:, [1, 2, 3, 3]], conn[:, [3, 0, 1, 1]]),
-                                   np.where(last[:, None], conn[:, [1, 3, 0, 0]], conn[:, [3, 1, 2, 2]])])
             teids = ids.elems(len(conn))
             b.add_shells(teids, p_tyre, conn)
             b.add_shell_pressure(shells=teids, lcid=lc_p, scale=TYRE_PRESSURE)
