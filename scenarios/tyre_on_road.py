@@ -2,13 +2,16 @@
 mesh as in the truck) on a rigid rim that carries a quarter-vehicle mass and may move only
 vertically (*MAT_RIGID CMO 1, CON1 4, CON2 7), gravity, the rigid road as a stonewall.
 
-A 40 s CPU reproduction of the truck's open idle problem (docs/TRUCK.md): with the default
-1500 kg the energy is balanced (total - external work < 5 J) up to ~0.65 s, then the tyre's
-kinetic energy grows without bound (measured: +4.4 kJ by 1.05 s, +35 kJ by 1.5 s). The same
+A 5 s CPU reproduction of the truck's open energy problem (docs/TRUCK.md): without the tyre
+damping (``damping=0``) and the default 1500 kg, total - external work grows exponentially from
+the start (0.1, 0.5, 2.4, 30, 250 J at 0.1, 0.3, 0.6, 0.8, 0.9 s; +35 kJ by 1.5 s). The same
 happens with quads (slower), with road friction 0, with a penalty contact road instead of the
 stonewall, with 1 instead of 2 points through the thickness and at a 4x smaller time step; it
 does not happen without pressure, without the road (free wheel), and is slow with the rim held
-fixed (16 J by 1.5 s) or with a 10x stiffer tyre (4 J). Environment: WARPCRASH_WHEEL_MASS [kg].
+fixed (16 J by 1.5 s) or with a 10x stiffer tyre (4 J); a total-strain (St. Venant-Kirchhoff)
+membrane instead of the hypoelastic one slowed it 5x without removing it. With the truck's tyre
+damping (beta = 16 us, 5% of critical at 1 kHz) the balance holds to 0.1 J over 1.5 s.
+Environment: WARPCRASH_WHEEL_MASS [kg].
 
 Run: ``warpcrash run scenarios/tyre_on_road.py``.
 """
@@ -20,16 +23,18 @@ import os
 import numpy as np
 
 from warpcrash import ModelBuilder
-from warpcrash.vehicles.truck import (GRAVITY, PRESSURE_RAMP, RIM_RATIO, THICKNESS, TYRE, TYRE_PRESSURE, TYRE_WIDTH,
-                                      tyre_mesh)
+from warpcrash.vehicles.truck import (GRAVITY, PRESSURE_RAMP, RIM_RATIO, THICKNESS, TYRE, TYRE_DAMPING_BETA, TYRE_PRESSURE,
+                                      TYRE_WIDTH, tyre_mesh)
 
 MASS = float(os.environ.get("WARPCRASH_WHEEL_MASS", "1500"))  # quarter of a 6 t axle [kg]
 END_TIME = 1500.0  # ms
 
 
 def build(mass: float = MASS, diameter: float = 926.0, width: float = TYRE_WIDTH, h: float = 150.0,
-          end_time: float = END_TIME, rigid_rim: bool = True) -> ModelBuilder:
-    """``rigid_rim`` False: the rim an elastic steel band of the same mass (its nodes held in x
+          end_time: float = END_TIME, rigid_rim: bool = True, nip: int = 2,
+          damping: float = TYRE_DAMPING_BETA) -> ModelBuilder:
+    """``damping``: the tyre's Rayleigh beta [ms] (the truck's; 0 shows the growth).
+    ``rigid_rim`` False: the rim an elastic steel band of the same mass (its nodes held in x
     and y), to tell the rigid-body coupling from the tyre's own behaviour."""
     R = 0.5 * diameter
     b = ModelBuilder()
@@ -40,7 +45,7 @@ def build(mass: float = MASS, diameter: float = 926.0, width: float = TYRE_WIDTH
         b.add_material_elastic(1, mass / band, 210.0, 0.3)
     b.add_material_elastic(2, TYRE["ro"], TYRE["e"], TYRE["pr"])
     b.add_section_shell(1, 5.0, nip=2)
-    b.add_section_shell(2, THICKNESS["tyre"], nip=2)
+    b.add_section_shell(2, THICKNESS["tyre"], nip=int(nip))
     b.add_part(1, 1, 1, title="rim")
     b.add_part(2, 2, 2, title="tyre")
     n_around = max(12, int(round(2.0 * math.pi * R / h / 2.0)) * 2)
@@ -55,6 +60,8 @@ def build(mass: float = MASS, diameter: float = 926.0, width: float = TYRE_WIDTH
         b.add_spc(rim, True, True, False, False, False, False)
     te = 1000 + np.arange(len(tri))
     b.add_shells(te, 2, nid[tri])
+    if damping > 0.0:
+        b.add_damping_part_stiffness(2, damping)
     tr = np.linspace(0.0, PRESSURE_RAMP, 9)
     b.add_curve(9, list(tr) + [1e9], list(0.5 - 0.5 * np.cos(np.pi * tr / PRESSURE_RAMP)) + [1.0])
     b.add_shell_pressure(shells=te, lcid=9, scale=TYRE_PRESSURE)

@@ -3,6 +3,7 @@ change the model, on the coarse mesh (150 mm)."""
 import numpy as np
 import pytest
 
+import warpcrash as wc
 from warpcrash.errors import InputError
 from warpcrash.io.mass_report import mass_report
 from warpcrash.vehicles.n2a_n3d import TruckParameters
@@ -90,3 +91,24 @@ def test_absurd_truck_is_refused_naming_the_parameters():
         build_truck(dict(CRGXSIZ=8000.0), h=H)
     with pytest.raises(InputError, match="mesh size"):
         build_truck(h=1.0)
+
+
+def test_loaded_tyre_on_the_road_keeps_its_energy(tmp_path):
+    """One truck wheel (scenarios/tyre_on_road.py: the truck's triangle tyre at 850 kPa, a 1500 kg
+    rim free to move vertically, gravity, the stonewall road) for 1.5 s: with the truck's tyre
+    damping (rubber hysteresis, 5% of critical at 1 kHz) the energy balance holds (total - external
+    work within 1 J of 2.6 kJ pressure work; measured 0.1 J). Without it the same model gains
+    energy exponentially (open; the scenario's docstring lists what was ruled out)."""
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "scenarios"))
+    import tyre_on_road
+
+    from warpcrash.io.results import read_csv
+
+    model = tyre_on_road.build().finalize("cpu")
+    wc.simulate(model, str(tmp_path))
+    _, g = read_csv(str(tmp_path / "glstat.csv"))
+    assert g[-1, 0] > 1499.0
+    assert np.abs(g[:, 9] - g[:, 7]).max() < 1.0 and g[-1, 7] > 2000.0

@@ -77,6 +77,7 @@ class ModelBuilder:
         self.sections: dict[int, dict] = {}
         self.hourglass: dict[int, tuple[int, float]] = {}
         self.parts: dict[int, Part] = {}
+        self.stiffness_damping: dict[int, float] = {}  # part id -> Rayleigh beta (*DAMPING_PART_STIFFNESS)
         self._hex_ids: list[np.ndarray] = []
         self._hex_part: list[np.ndarray] = []
         self._hex_conn: list[np.ndarray] = []
@@ -336,6 +337,16 @@ class ModelBuilder:
             raise InputError(f"*HOURGLASS {hgid}: QM must be >= 0")
         self.hourglass[hgid] = (ihq, qm)
         return hgid
+
+    def add_damping_part_stiffness(self, pid: int, beta: float) -> None:
+        """*DAMPING_PART_STIFFNESS: Rayleigh stiffness damping of a shell part, a viscous stress
+        beta C : D (C the elastic stiffness, D the strain rate; damping ratio beta omega / 2 at a
+        frequency omega), beta [time units] as OpenRadioss reads this keyword's COEF. Its work is
+        dissipated into the part's internal energy; the part's time step shrinks to stay stable
+        (dt (sqrt(1 + z^2) - z), z = beta c / L_s)."""
+        if not (np.isfinite(beta) and beta >= 0.0):
+            raise InputError(f"*DAMPING_PART_STIFFNESS: part {pid}: COEF = {beta} must be >= 0 (Rayleigh beta)")
+        self.stiffness_damping[int(pid)] = float(beta)
 
     def add_part(self, pid: int, secid: int, mid: int, hgid: int | None = None, title: str = "") -> int:
         """*PART: section SECID, material MID, hourglass HGID."""
@@ -895,6 +906,11 @@ class ModelBuilder:
         part_nip = np.zeros(npart, np.int32)
         part_shear = np.full(npart, 5.0 / 6.0, np.float32)
         part_tupd = np.zeros(npart, np.int32)
+        part_beta = np.zeros(npart, np.float32)
+        for pid, beta in self.stiffness_damping.items():
+            if pid not in part_index:
+                raise InputError(f"*DAMPING_PART_STIFFNESS: part {pid} is not defined")
+            part_beta[part_index[pid]] = beta
         quad_z, quad_w = [0.0], [2.0]
         sh_part, sh_found = family_parts(sh_pid, sh_ids, "*ELEMENT_SHELL", "shell", "*SECTION_SHELL", (1, 20, 24), "shell")
         for pid, pi, sec in sh_found:
@@ -1189,6 +1205,7 @@ class ModelBuilder:
             part_ip_start=arr(part_ip_start, int),
             part_nip=arr(part_nip, int),
             part_shear_factor=arr(part_shear, float),
+            part_stiffness_damping=arr(part_beta, float),
             part_thick_update=arr(part_tupd, int),
             quad_z=arr(np.asarray(quad_z, np.float32), float),
             quad_w=arr(np.asarray(quad_w, np.float32), float),

@@ -177,6 +177,7 @@ class Model:
     part_ip_start: wp.array  # first row of the part's rule in quad_z/quad_w
     part_nip: wp.array  # integration points through the thickness
     part_shear_factor: wp.array  # transverse shear factor (shells, beams)
+    part_stiffness_damping: wp.array  # Rayleigh beta [time] per part (*DAMPING_PART_STIFFNESS; shells)
     part_thick_update: wp.array  # 1: shell thickness follows the thickness strain
     quad_z: wp.array  # through-thickness points in [-1, 1]
     quad_w: wp.array  # weights (sum 2)

@@ -91,7 +91,7 @@ class ExplicitSolver:
                 shell_bt_forces,
                 m.shell_count,
                 inputs=[m.sh_nodes, m.sh_part, m.sh_ip_offset, m.part_mat, m.part_hg_type, m.part_hg_coef,
-                        m.part_ip_start, m.part_nip, m.part_shear_factor, m.part_thick_update, m.quad_z, m.quad_w,
+                        m.part_ip_start, m.part_nip, m.part_shear_factor, m.part_stiffness_damping, m.part_thick_update, m.quad_z, m.quad_w,
                         m.mats, m.curves,
                         s.x, s.v, s.omega, s.dt, off["shell"]],
                 outputs=[s.sh_thick, s.sh_stress, s.sh_eps_p, s.sh_hg, s.sh_ie, s.sh_hge, s.sh_failed,

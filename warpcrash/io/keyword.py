@@ -1210,6 +1210,27 @@ def _hourglass(c: Ctx) -> None:
     _guard(c, c.cards[k0], c.r.b.add_hourglass, hgid + c.tr.off("sec"), ihq or 1, qm)
 
 
+def _damping_part_stiffness(c: Ctx) -> None:
+    """*DAMPING_PART_STIFFNESS(_SET): PID (PSID), COEF read as the Rayleigh stiffness coefficient
+    beta [time], as OpenRadioss reads this keyword (shell parts)."""
+    for k in range(len(c.cards)):
+        vid, coef = c.floats(k, ["pid", "coef"])
+        if coef < 0.0:
+            raise InputError(f"{c.where(c.cards[k])}: COEF = {coef} < 0 (damping by frequency) is not supported")
+        if c.name.endswith("_SET"):
+            sid = int(vid) + c.tr.off("set")
+            card = c.cards[k]
+
+            def apply(sid=sid, coef=coef, card=card):
+                if sid not in c.r.b.part_sets:
+                    raise InputError(f"{c.where(card)}: part set {sid} is not defined")
+                for pid in c.r.b.part_sets[sid]:
+                    c.r.b.add_damping_part_stiffness(int(pid), coef)
+            c.r._deferred.append(apply)
+        else:
+            _guard(c, c.cards[k], c.r.b.add_damping_part_stiffness, int(vid) + c.tr.off("part"), coef)
+
+
 def _damping_global(c: Ctx) -> None:
     if c.cards:
         lcid, valdmp = c.floats(0, ["lcid", "valdmp"])
@@ -1356,6 +1377,8 @@ HANDLERS = {
     "CONTROL_ENERGY": _ignore,  # energies are always computed
     "HOURGLASS": _hourglass,
     "DAMPING_GLOBAL": _damping_global,
+    "DAMPING_PART_STIFFNESS": _damping_part_stiffness,
+    "DAMPING_PART_STIFFNESS_SET": _damping_part_stiffness,
     "DATABASE_GLSTAT": _database_ascii,
     "DATABASE_MATSUM": _database_ascii,
     "DATABASE_NODOUT": _database_ascii,

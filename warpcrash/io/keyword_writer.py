@@ -47,6 +47,8 @@ def write(model, path: str) -> None:
     out += ["*CONTROL_BULK_VISCOSITY\n", _row(c.bulk_q1, c.bulk_q2)]
     if c.mass_damping:
         out += ["*DAMPING_GLOBAL\n", _row(0, c.mass_damping)]
+    if b.stiffness_damping:
+        out += ["*DAMPING_PART_STIFFNESS\n"] + [_row(pid, beta) for pid, beta in sorted(b.stiffness_damping.items())]
     if c.glstat_dt:
         for kw in ("GLSTAT", "MATSUM", "NODOUT", "RWFORC"):
             out += [f"*DATABASE_{kw}\n", _row(c.glstat_dt)]

@@ -80,6 +80,14 @@ def shell_frame(p0: wp.vec3, p1: wp.vec3, p2: wp.vec3, p3: wp.vec3):
 
 
 @wp.func
+def elastic_plane_stress(de: vec6, E: float, nu: float):
+    # plane-stress elastic stress of a strain (tensor shear components, zz left out)
+    eb = E / (1.0 - nu * nu)
+    g2 = E / (1.0 + nu)
+    return vec6(eb * (de[0] + nu * de[1]), eb * (de[1] + nu * de[0]), 0.0, g2 * de[3], g2 * de[4], g2 * de[5])
+
+
+@wp.func
 def local_components(e: wp.vec3, a0: wp.vec3, a1: wp.vec3, a2: wp.vec3, a3: wp.vec3):
     return vec4(wp.dot(a0, e), wp.dot(a1, e), wp.dot(a2, e), wp.dot(a3, e))
 
@@ -95,6 +103,7 @@ def shell_bt_forces(
     part_ip_start: wp.array(dtype=int),
     part_nip: wp.array(dtype=int),
     part_shear_factor: wp.array(dtype=float),
+    part_stiffness_damping: wp.array(dtype=float),
     part_thick_update: wp.array(dtype=int),
     quad_z: wp.array(dtype=float),
     quad_w: wp.array(dtype=float),
@@ -196,6 +205,7 @@ def shell_bt_forces(
     gyz = wp.dot(B2m, VZ) - wp.dot(Nc, WX)
 
     kappa = part_shear_factor[part]
+    beta = part_stiffness_damping[part]
     ip0 = part_ip_start[part]
     nip = part_nip[part]
     off = sh_ip_offset[e]
@@ -223,14 +233,20 @@ def shell_bt_forces(
         sh_eps_p[off + k] = ep
         if fl != 0:
             fail_any = 1
-        Nxx += wt * s_new[0]
-        Nyy += wt * s_new[1]
-        Nxy += wt * s_new[3]
-        Mxx += wt * z * s_new[0]
-        Myy += wt * z * s_new[1]
-        Mxy += wt * z * s_new[3]
-        Qy += wt * s_new[4]
-        Qx += wt * s_new[5]
+        # Rayleigh stiffness damping: viscous stress beta C : D (not stored), its work dissipated
+        sf = s_new
+        if beta > 0.0 and h > 0.0:
+            sd = elastic_plane_stress(dem, E, nu) * (beta / h)
+            sf = s_new + sd
+            dE += wt * voigt_double_dot(sd, de)
+        Nxx += wt * sf[0]
+        Nyy += wt * sf[1]
+        Nxy += wt * sf[3]
+        Mxx += wt * z * sf[0]
+        Myy += wt * z * sf[1]
+        Mxy += wt * z * sf[3]
+        Qy += wt * sf[4]
+        Qx += wt * sf[5]
         dE += wt * 0.5 * voigt_double_dot(s_old + s_new, de)
         dzz += 0.5 * quad_w[ip0 + k] * dz
 
@@ -287,5 +303,7 @@ def shell_bt_forces(
         sh_thick[e] = t * (1.0 + dzz)
     if fail_any != 0:
         sh_failed[e] = 1
-    # LS-DYNA shell dt: L_s / c, L_s = A / longest side, c = sqrt(E / (rho (1 - nu^2)))
-    elem_dt[dt_offset + e] = Ls / c
+    # LS-DYNA shell dt: L_s / c, L_s = A / longest side, c = sqrt(E / (rho (1 - nu^2))); with
+    # stiffness damping (damping ratio z = beta c / L_s of the highest mode) times sqrt(1 + z^2) - z
+    zd = beta * c / Ls
+    elem_dt[dt_offset + e] = Ls / c * (wp.sqrt(1.0 + zd * zd) - zd)

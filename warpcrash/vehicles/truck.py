@@ -61,6 +61,10 @@ CAB_FLOOR_GAP = 150.0  # cab floor above the rail top [mm]
 TYRE_WIDTH = 295.0  # 295/80 R22.5 (seed tab. 3)
 RIM_RATIO = 571.5 / 1043.5  # rim / outer diameter of the default tyre type, kept when WHODIA scales
 TYRE_PRESSURE = 8.5e-4  # 850 kPa [GPa]
+# Rubber hysteresis as Rayleigh stiffness damping (*DAMPING_PART_STIFFNESS) of the tyres: a loss
+# factor eta ~ 0.1 (damping ratio eta / 2 = 5%) at 1 kHz, the tyres' membrane modes; beta = eta /
+# omega. Without it a loaded tyre on the road gains energy (scenarios/tyre_on_road.py, open issue).
+TYRE_DAMPING_BETA = 0.1 / (2.0 * math.pi * 1.0)  # [ms]
 PRESSURE_RAMP = 20.0  # [ms] (hoop period of the tyre ~6 ms)
 GUIDE_MASS = 100.0  # spring hangers and the sprung half of the leaf packs, per axle [kg]
 GRAVITY = 9.81e-3  # [mm/ms^2]
@@ -595,6 +599,7 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
             conn = tn[tq]
             teids = ids.elems(len(conn))
             b.add_shells(teids, p_tyre, conn)
+            b.add_damping_part_stiffness(p_tyre, TYRE_DAMPING_BETA)
             b.add_shell_pressure(shells=teids, lcid=lc_p, scale=TYRE_PRESSURE)
             centre_w = np.array([xa, wy, R])
             w_side = M.nodes([centre_w, centre_w + (0, s * 150.0, 0)])
