@@ -2,8 +2,8 @@
 standing on the rigid road (friction 0.3). Measurement points (seed fig. 39): the flatbed's lead
 edge and the flatbed above the rear axle, written to nodout; energies to glstat.
 
-Status (coarse mesh): the flatbed points swing -8 to -52 mm in a weakly damped pitch, and energy is
-created in the rear tyres after ~0.65 s: not yet validated (docs/TRUCK.md, Findings).
+Status (coarse mesh, no self contact): energy ratio 0.994-1.000 over 1.5 s; the flatbed points sink
+17-37 mm in a weakly damped ~1 Hz pitch (docs/TRUCK.md, Findings; tests/test_truck.py runs 1.0 s).
 Run: ``warpcrash run scenarios/idle.py`` (coarse mesh; ``H`` sets the element size).
 """
 from __future__ import annotations

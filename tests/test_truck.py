@@ -112,3 +112,41 @@ def test_loaded_tyre_on_the_road_keeps_its_energy(tmp_path):
     _, g = read_csv(str(tmp_path / "glstat.csv"))
     assert g[-1, 0] > 1499.0
     assert np.abs(g[:, 9] - g[:, 7]).max() < 1.0 and g[-1, 7] > 2000.0
+
+
+def test_idle_truck_settles_with_balanced_energy(tmp_path):
+    """Seed test 4.1 on the coarse mesh (h = 150, no self contact: 19 ms per cycle with it on one
+    CPU thread), gravity only, the first 1.0 s of the seed's 1.5 s (the full run takes ~4.5 min on
+    one CPU thread; the suite's budget allows 1.0 s): the energy ratio stays within 0.98-1.02 (the
+    issue) and total - external work within 1% of the external (pressure + gravity) work; the
+    flatbed's measurement points (seed fig. 39: lead edge, above the rear axle) sink on average
+    over 0.5-1.0 s between 10 and 40 mm (seed: 20-30 mm; the issue accepts 10-40 on the coarse
+    mesh); measured -32 and -26 mm. The sprung mass still pitches at ~1 Hz (the seed's dampers give
+    it 5-9% of critical), so 'at rest' is checked as a kinetic energy over 0.5-1.0 s below 10% of
+    the potential energy the settling released (m g times the mean sink of the flatbed points)."""
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "scenarios"))
+    import idle
+
+    from warpcrash.io.results import read_csv
+
+    b = idle.build(end_time=1000.0, self_contact=False)
+    model = b.finalize("cpu")
+    wc.simulate(model, str(tmp_path))
+    _, g = read_csv(str(tmp_path / "glstat.csv"))
+    assert g[-1, 0] > 999.0
+    assert g[1:, 10].min() > 0.98 and g[1:, 10].max() < 1.02
+    assert abs(g[-1, 9] - g[-1, 7]) < 0.01 * g[-1, 7]
+    _, n = read_csv(str(tmp_path / "nodout.csv"))
+    T = idle.truck(self_contact=False)
+    window = (g[:, 0] >= 500.0)
+    sinks = []
+    for name in ("flatbed lead edge", "flatbed above rear axle"):
+        r = n[n[:, 1] == T.points[name]]
+        w = r[:, 0] >= 500.0
+        sinks.append(-(r[w, 4] - r[0, 4]).mean())
+        assert 10.0 < sinks[-1] < 40.0, (name, sinks[-1])
+    released = mass_report(model)["total"] * GRAVITY * np.mean(sinks)
+    assert g[window, 2].mean() < 0.1 * released

@@ -219,7 +219,8 @@ def tyre_mesh(centre, R: float, r_rim: float, width: float, n_around: int, n_wid
     pressure acts outward. Triangles: a one-point quad's hourglass modes have no stiffness
     against the follower pressure's load stiffness (~p h per node against ~qm G t^3 / h^2), which
     at coarse meshes lets the tyre wrinkle and balloon; constant-strain triangles have no such
-    mode. Each triangle's merged node (n3 = n4, weight 1/2) lies off the rigid bead rings."""
+    mode. The split diagonals alternate (no chirality), and each triangle's merged node (n3 = n4,
+    weight 1/2) lies off the rigid bead rings."""
     xa, wy, zc = (float(c) for c in centre)
     ang = 2.0 * np.pi * (np.arange(n_around) + 0.5) / n_around
     ring = np.stack([np.cos(ang), np.sin(ang)], 1)
@@ -240,9 +241,18 @@ def tyre_mesh(centre, R: float, r_rim: float, width: float, n_around: int, n_wid
     rad[:, 1] = np.where(np.abs(X.mean(1)[:, 1] - wy) > 0.5 * width - 1.0, X.mean(1)[:, 1] - wy, 0.0)
     outward = np.einsum("ij,ij->i", nrm, rad) > 0.0
     tq[outward] = tq[outward][:, ::-1]
-    last = np.arange(len(tq)) // n_around == npf - 2
-    tri = np.concatenate([np.where(last[:, None], tq[:, [1, 2, 3, 3]], tq[:, [3, 0, 1, 1]]),
-                          np.where(last[:, None], tq[:, [1, 3, 0, 0]], tq[:, [3, 1, 2, 2]])])
+    # split diagonals alternate like a checkerboard: a mesh of one diagonal direction is chiral
+    # and, rolling, pushes sideways like a tyre's ply steer
+    q_ring, q_col = np.divmod(np.arange(len(tq)), n_around)
+    flip = ((q_ring + q_col) % 2 == 1)[:, None]
+    tris = np.concatenate([np.where(flip, tq[:, [0, 1, 2]], tq[:, [3, 0, 1]]),
+                           np.where(flip, tq[:, [0, 2, 3]], tq[:, [1, 2, 3]])])
+    # each triangle turned (orientation kept) so that its repeated last node is off the bead rings
+    ring_of = np.arange(len(tc)) // n_around
+    for _ in range(2):
+        on_bead = (ring_of[tris[:, 2]] == 0) | (ring_of[tris[:, 2]] == npf - 1)
+        tris[on_bead] = tris[on_bead][:, [1, 2, 0]]
+    tri = np.concatenate([tris, tris[:, 2:3]], axis=1)
     return rim_c, rim_q, tc, tri
 
 
