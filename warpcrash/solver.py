@@ -6,7 +6,7 @@ read, so it can be captured in a CUDA graph:
     time step: dt_partial_min -> dt_finalize                     (dt^{n+1/2}, t^{n+1})
     rigid    : rigid_body_gather -> rigid_body_update            (bodies' v, L, q at n+1/2 / n+1)
     nodes    : node_update                                       (a^n, v^{n+1/2}, x^{n+1})
-    walls    : wall_force_partial -> moving_wall_update          (moving rigid walls only)
+    walls    : wall_force_partial x 2 -> moving_wall_update      (moving rigid walls only)
 """
 from __future__ import annotations
 
@@ -203,8 +203,10 @@ class ExplicitSolver:
             device=m.device,
         )
         if self._moving_walls:
+            # fixed-order two-level sums of the nodal wall forces (nodes -> 8192 -> 64), then the wall
             wp.launch(wall_force_partial, s.wall_partial.shape, inputs=[s.wall_force], outputs=[s.wall_partial], device=m.device)
-            wp.launch(moving_wall_update, len(m.wall_ids), inputs=[m.walls, s.wall_partial, s.dt],
+            wp.launch(wall_force_partial, s.wall_partial2.shape, inputs=[s.wall_partial], outputs=[s.wall_partial2], device=m.device)
+            wp.launch(moving_wall_update, len(m.wall_ids), inputs=[m.walls, s.wall_partial2, s.dt],
                       outputs=[s.wall_disp, s.wall_vel, s.wall_work, s.wall_pending, s.wall_ke], device=m.device)
 
     def step(self, s: State) -> None:

@@ -106,7 +106,7 @@ def wall_constrained_velocity(walls: WallTable, w: int, origin: wp.vec3d, vwall:
 
 @wp.kernel
 def wall_force_partial(wall_force: wp.array2d(dtype=wp.vec3), partial: wp.array2d(dtype=wp.vec3)):
-    """Per-block sums of the nodal forces on each wall (first level of a fixed-order reduction)."""
+    """Strided partial sums of each wall's nodal forces (one level of a fixed-order reduction)."""
     w, j = wp.tid()
     nb = partial.shape[1]
     acc = wp.vec3()
