@@ -337,9 +337,10 @@ def test_beam_nodes_are_single_surface_slaves(device):
 
 
 def test_candidate_overflow_is_reported(tmp_path, device, monkeypatch):
-    """The broad phase keeps CONTACT_CANDIDATES segments per slave node; a node with more is
-    counted and the run says so (summary and a warning) instead of silently missing contacts.
-    With a limit of 2 the 50 m/s plates above overflow; with the default 64 they do not."""
+    """The broad phase keeps CONTACT_CANDIDATES segments per slave node; a node with more walks
+    the hash grid in the cycle instead, and the run says so (summary and a warning). With a limit
+    of 2 the 50 m/s plates above overflow, and end where they end with the default 64 (no contact
+    missed: the same positions to 1e-9 of the plate size)."""
     import warpcrash.solver as solver_mod
 
     def plates():
@@ -357,5 +358,29 @@ def test_candidate_overflow_is_reported(tmp_path, device, monkeypatch):
     assert "contact_candidate_overflow" not in r.summary
     monkeypatch.setattr(solver_mod, "CONTACT_CANDIDATES", 2)
     with pytest.warns(UserWarning, match="CONTACT_CANDIDATES = 2"):
-        r = wc.simulate(plates(), str(tmp_path / "b"))
-    assert r.summary["contact_candidate_overflow"][1] > 0
+        r2 = wc.simulate(plates(), str(tmp_path / "b"))
+    assert r2.summary["contact_candidate_overflow"][1] > 0
+    assert np.abs(r2.state.x.numpy() - r.state.x.numpy()).max() < 1e-9 * 40.0
+
+
+def test_size_classes_keep_the_reach_of_fine_segments_short(device):
+    """One single surface over a fine plate (2 mm quads) and one coarse segment (40 mm): the
+    segments fall into two size classes, the fine class keeps a reach of its own size (under
+    5 mm; a single reach set by the coarse segment would be ~57 mm), and the fine plate closing at
+    10 m/s on the coarse one still stays above it (no node through its mid-plane)."""
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+    fine = plate(b, 1, 10, 20.0, 2.0, 1, 1)
+    coarse = plate(b, 2, 1, 40.0, 0.0, 1000, 1000)
+    b.add_spc(list(coarse.ravel()), True, True, True, True, True, True)
+    ids = fine.ravel()
+    b.set_initial_velocity(list(ids), (0.0, 0.0, -10.0))
+    b.add_contact(1, "single_surface", parts=[1, 2])
+    model = b.finalize(device)
+    c = model.contacts[0]
+    assert len(c.class_count) == 2 and c.class_count[-1] == 1
+    assert c.class_radius[0] < 5.0 < 50.0 < c.class_radius[-1]
+    ifine = np.nonzero(np.isin(model.node_ids, ids))[0]
+    zmin = []
+    run_sampled(model, 0.6, every=5, sample=lambda s, t: zmin.append(s.x.numpy()[ifine, 2].min()))
+    assert min(zmin) > 0.0

@@ -64,6 +64,9 @@ class PrescribedVelocity:
     scale: float
 
 
+CONTACT_SIZE_CLASSES = 4  # segment size classes of a contact interface (ratio 2 in diagonal)
+
+
 class ModelBuilder:
     """Collects nodes, elements, parts, materials, sets, loads and controls (host, numpy)."""
 
@@ -1343,15 +1346,33 @@ class ModelBuilder:
             else:
                 slave = np.arange(nn) if c["slave"] is None else node_index(c["slave"], f"*CONTACT {cid}")
             P = xyz[seg]
-            size = np.linalg.norm(P[:, 2] - P[:, 0], axis=1).max()
+            diag = np.maximum(np.linalg.norm(P[:, 2] - P[:, 0], axis=1), np.linalg.norm(P[:, 3] - P[:, 1], axis=1))
             hmax = float(np.concatenate(half).max()) + float(node_h[slave].max()) if len(slave) else 0.0
-            # reach: half a diagonal (centroid to the farthest point of a segment), the thickness
-            # offsets, and a margin of half a diagonal for the motion between broad-phase rebuilds
-            # (10 cycles: safe below ~5% of the wave speed, ~300 m/s relative in steel)
-            radius = 0.5 * size + hmax + 0.5 * size
+            # size classes (diagonal up to 2, 4, 8 x the median, and beyond), each in its own grid
+            # with its own reach, so that a few coarse segments (a road, a rim band) do not set
+            # every node's search radius; segments are stored class by class
+            cls = np.minimum(np.ceil(np.log2(np.maximum(diag / (2.0 * np.median(diag)), 1.0))).astype(int),
+                             CONTACT_SIZE_CLASSES - 1)
+            order = np.argsort(cls, kind="stable")
+            seg, cls, diag = seg[order], cls[order], diag[order]
+            half, two, elem, segk = ([np.concatenate(a)[order]] for a in (half, two, elem, segk))
+            class_start, class_count, class_radius = [], [], []
+            for k in np.unique(cls):
+                sel = np.nonzero(cls == k)[0]
+                # reach: half a diagonal (centroid to the farthest point of a segment), the thickness
+                # offsets, and a margin of half a diagonal for the motion between broad-phase
+                # rebuilds (10 cycles: safe below ~5% of the wave speed, ~300 m/s relative in steel)
+                class_start.append(int(sel[0]))
+                class_count.append(len(sel))
+                class_radius.append(float(diag[sel].max() + hmax))
+            radius = max(class_radius)
+            # each segment's own reach, the same terms with its own size and offset
+            seg_reach = diag + half[0] + (float(node_h[slave].max()) if len(slave) else 0.0)
             scale = c["slsfac"]
             out.append(ContactInterface(
                 cid=cid, kind=c["kind"], friction=c["friction"], sofscl=c["sofscl"], radius=float(radius),
+                class_start=class_start, class_count=class_count, class_radius=class_radius,
+                seg_reach=wp.array(seg_reach.astype(np.float32), dtype=float, device=d),
                 soft=c["soft"], fd=c["fd"], dc=c["dc"], vdc=c["vdc"], ignore=c.get("ignore", 0),
                 seg_k=wp.array((scale * c["sfm"] * np.concatenate(segk)).astype(np.float32), dtype=float, device=d),
                 slave_k=wp.array((scale * c["sfs"] * node_k[slave]).astype(np.float32), dtype=float, device=d),

@@ -72,7 +72,7 @@ class ContactInterface:
     kind: str
     friction: float  # FS, static Coulomb coefficient
     sofscl: float
-    radius: float  # broad-phase reach [mm]
+    radius: float  # broad-phase reach [mm] (the largest of the size classes')
     slave_nodes: wp.array
     slave_half_thick: wp.array  # shell offset of each slave node [mm]
     seg_nodes: wp.array  # (n_seg, 4)
@@ -87,6 +87,10 @@ class ContactInterface:
     dc: float = 0.0  # exponential decay coefficient [ms/mm]
     vdc: float = 0.0  # viscous damping, percent of critical
     ignore: int = 0  # IGNORE: 1 tolerates initial penetrations (tracked per slave node)
+    class_start: list = None  # first segment of each size class (segments stored class by class)
+    class_count: list = None  # segments per size class
+    class_radius: list = None  # reach of each size class [mm]
+    seg_reach: wp.array = None  # reach of each segment [mm] (its diagonal + thickness offsets)
 
 
 @dataclass

@@ -135,8 +135,8 @@ def simulate(model: Model, out_dir: str, end_time: float | None = None, progress
         summary["contact_candidate_overflow"] = {int(c.cid): int(n) for c, n in zip(model.contacts, overflow)}
         cap = solver.contact_candidate_limit
         warnings.warn(f"contact: more candidate segments than CONTACT_CANDIDATES = {cap} per slave node "
-                      f"(node-rebuilds by *CONTACT id: {summary['contact_candidate_overflow']}); nearest "
-                      f"contacts may have been missed: refine the coarse segments or raise the limit")
+                      f"(node-rebuilds by *CONTACT id: {summary['contact_candidate_overflow']}); those nodes walked "
+                      f"the hash grid every cycle (slower, not less exact): a few coarse segments set a long reach")
     writer.close(summary)
     if progress:
         print(f"{message}: {cycles} cycles, t = {t:.6g} {model.units.time}, {wall:.2f} s wall", file=sys.stderr)

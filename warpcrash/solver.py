@@ -10,6 +10,7 @@ read, so it can be captured in a CUDA graph:
 """
 from __future__ import annotations
 
+import numpy as np
 import warp as wp
 
 from .kernels.beam import beam_forces
@@ -48,11 +49,22 @@ class ExplicitSolver:
         self._centroids = []
         self._cands = []
         self.contact_candidate_limit = CONTACT_CANDIDATES
+        self._classes = []  # per interface: (grid ids, class radii, class starts) as device arrays
         for c in model.contacts:
             nseg = c.seg_nodes.shape[0]
             ns = c.slave_nodes.shape[0]
-            dim = int(max(8, min(128, round(nseg ** (1.0 / 3.0) * 2))))
-            self._grids.append(wp.HashGrid(dim, dim, dim, device=model.device))
+            starts = c.class_start or [0]
+            counts = c.class_count or [nseg]
+            radii = c.class_radius or [c.radius]
+            grids = []
+            for n_k in counts:  # one hash grid per segment size class
+                dim = int(max(8, min(128, round(n_k ** (1.0 / 3.0) * 2))))
+                grids.append(wp.HashGrid(dim, dim, dim, device=model.device))
+            self._grids.append(grids)
+            self._classes.append((wp.array(np.array([g.id for g in grids], np.uint64), dtype=wp.uint64, device=model.device),
+                                  wp.array(np.asarray(radii, np.float32), dtype=float, device=model.device),
+                                  wp.array(np.asarray(starts, np.int32), dtype=int, device=model.device),
+                                  list(zip(starts, counts, radii))))
             self._centroids.append(wp.zeros(nseg, dtype=wp.vec3, device=model.device))
             self._cands.append((wp.zeros((ns, self.contact_candidate_limit), dtype=int, device=model.device),
                                 wp.zeros(ns, dtype=int, device=model.device)))
@@ -120,12 +132,14 @@ class ExplicitSolver:
         """Broad phase (between blocks of cycles): hash grids over the segment centroids, then each
         slave node's candidate segments within the reach, which the cycles until the next rebuild test."""
         m = self.model
-        for k, (c, grid, cen, (cand, count)) in enumerate(zip(m.contacts, self._grids, self._centroids, self._cands)):
+        for k, (c, grids, cen, (cand, count), (ids, radii, starts, classes)) in enumerate(
+                zip(m.contacts, self._grids, self._centroids, self._cands, self._classes)):
             wp.launch(segment_centroids, c.seg_nodes.shape[0], inputs=[c.seg_nodes, s.x, wp.vec3d(*c.origin)],
                       outputs=[cen], device=m.device)
-            grid.build(cen, c.radius)
+            for grid, (start, n_k, r_k) in zip(grids, classes):
+                grid.build(cen[start:start + n_k], r_k)
             wp.launch(contact_candidates, c.slave_nodes.shape[0],
-                      inputs=[grid.id, wp.vec3d(*c.origin), float(c.radius), c.slave_nodes, c.seg_nodes, cen, s.x],
+                      inputs=[ids, radii, starts, wp.vec3d(*c.origin), c.slave_nodes, c.seg_nodes, c.seg_reach, cen, s.x],
                       outputs=[cand, count, self.contact_overflow[k:k + 1]], device=m.device)
 
     def contact_forces(self, s: State) -> None:
@@ -134,9 +148,9 @@ class ExplicitSolver:
         if not m.contacts:
             return
         s.fc.zero_()
-        for k, (c, (cand, count)) in enumerate(zip(m.contacts, self._cands)):
+        for k, (c, (cand, count), (ids, radii, starts, _)) in enumerate(zip(m.contacts, self._cands, self._classes)):
             wp.launch(contact_nodes_to_segments, c.slave_nodes.shape[0],
-                      inputs=[cand, count, c.slave_nodes, c.slave_half_thick, c.seg_nodes,
+                      inputs=[cand, count, ids, radii, starts, wp.vec3d(*c.origin), c.seg_reach, self._centroids[k], c.slave_nodes, c.slave_half_thick, c.seg_nodes,
                               c.seg_half_thick, c.seg_two_sided, c.seg_elem, c.seg_k, c.slave_k,
                               s.failed, s.sh_failed, m.mass, m.bc_mask, s.x, s.v, s.dt,
                               int(c.soft), float(c.sofscl), float(c.friction), float(c.fd), float(c.dc), float(c.vdc),

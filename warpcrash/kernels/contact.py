@@ -65,32 +65,101 @@ def segment_centroids(seg_nodes: wp.array2d(dtype=int), x: wp.array(dtype=wp.vec
     centroid[s] = wp.vec3(c - origin)
 
 
+@wp.func
+def segment_penetration(s: int, xn: wp.vec3d, hs: float, seg_nodes: wp.array2d(dtype=int),
+                        seg_half_thick: wp.array(dtype=float), seg_two_sided: wp.array(dtype=int),
+                        seg_elem: wp.array(dtype=int), hex_failed: wp.array(dtype=int), sh_failed: wp.array(dtype=int),
+                        x: wp.array(dtype=wp.vec3d)):
+    # penetration of a node (half thickness hs) into segment s, the push direction and the
+    # closest point's weights on the segment's nodes; pen <= 0: no contact (or an eroded segment)
+    pen = float(-1.0)
+    dirn = wp.vec3()
+    wv = wp.vec4()
+    # eroded elements leave the surface (seg_elem: shell index, or -1 - hex index)
+    el = seg_elem[s]
+    eroded = int(0)
+    if el >= 0:
+        if sh_failed[el] != 0:
+            eroded = 1
+    elif hex_failed[-1 - el] != 0:
+        eroded = 1
+    if eroded != 0:
+        return pen, dirn, wv
+    # segment geometry relative to the slave node (float32 near the contact)
+    q0 = wp.vec3(x[seg_nodes[s, 0]] - xn)
+    q1 = wp.vec3(x[seg_nodes[s, 1]] - xn)
+    q2 = wp.vec3(x[seg_nodes[s, 2]] - xn)
+    q3 = wp.vec3(x[seg_nodes[s, 3]] - xn)
+    nrm = wp.cross(q2 - q0, q3 - q1)
+    ln = wp.length(nrm)
+    if ln <= 0.0:
+        return pen, dirn, wv
+    nrm = nrm / ln
+    o = wp.vec3()
+    c1, b1 = closest_on_triangle(o, q0, q1, q2)
+    c2, b2 = closest_on_triangle(o, q0, q2, q3)
+    c = c1
+    wv = wp.vec4(b1[0], b1[1], b1[2], 0.0)
+    if wp.length_sq(c2) < wp.length_sq(c1):
+        c = c2
+        wv = wp.vec4(b2[0], 0.0, b2[1], b2[2])
+    d = -c  # from the segment's closest point to the node
+    dn = wp.dot(d, nrm)
+    dist = wp.length(d)
+    hc = seg_half_thick[s] + hs
+    dirn = nrm
+    if seg_two_sided[s] != 0:
+        # shells: distance to the closest point (continuous from the face to its edges)
+        pen = hc - dist
+        if dist > 1.0e-6 * hc:
+            dirn = d / dist
+        elif dn < 0.0:
+            dirn = -nrm
+    elif wp.abs(dn) >= 0.999 * dist:
+        # solid faces: behind the face and over it (closest point inside the face)
+        pen = hc - dn
+    return pen, dirn, wv
+
+
+@wp.func
+def within_reach(n: int, s: int, p: wp.vec3, seg_nodes: wp.array2d(dtype=int), seg_reach: wp.array(dtype=float),
+                 centroid: wp.array(dtype=wp.vec3)):
+    # a segment is a candidate of node n: not one of n's own, its centroid within the segment's
+    # reach (half its diagonal, the thickness offsets, half a diagonal of motion margin)
+    if n == seg_nodes[s, 0] or n == seg_nodes[s, 1] or n == seg_nodes[s, 2] or n == seg_nodes[s, 3]:
+        return False
+    r = seg_reach[s]
+    return wp.length_sq(centroid[s] - p) <= r * r
+
+
 @wp.kernel
-def contact_candidates(grid: wp.uint64, origin: wp.vec3d, radius: float, slave_nodes: wp.array(dtype=int),
-                       seg_nodes: wp.array2d(dtype=int), centroid: wp.array(dtype=wp.vec3), x: wp.array(dtype=wp.vec3d),
-                       cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int), overflow: wp.array(dtype=int)):
-    """Broad phase, once per rebuild: the segments whose centroid lies within the reach of each
-    slave node (not its own segments), at most cand.shape[1] of them; a node with more counts
-    once in overflow (reported after the run: raise CONTACT_CANDIDATES)."""
+def contact_candidates(grids: wp.array(dtype=wp.uint64), class_radius: wp.array(dtype=float),
+                       class_start: wp.array(dtype=int), origin: wp.vec3d, slave_nodes: wp.array(dtype=int),
+                       seg_nodes: wp.array2d(dtype=int), seg_reach: wp.array(dtype=float), centroid: wp.array(dtype=wp.vec3),
+                       x: wp.array(dtype=wp.vec3d), cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int),
+                       overflow: wp.array(dtype=int)):
+    """Broad phase, once per rebuild: the segments of every size class (one hash grid each, over
+    the class's centroids) within that class's reach of each slave node, at most cand.shape[1];
+    a node with more gets the count -1 (the cycle then walks the grids for it) and counts once
+    in overflow."""
     i = wp.tid()
     n = slave_nodes[i]
     p = wp.vec3(x[n] - origin)
-    q = wp.hash_grid_query(grid, p, radius)
-    s = int(0)
     c = int(0)
     cap = cand.shape[1]
-    while wp.hash_grid_query_next(q, s):
-        if n == seg_nodes[s, 0] or n == seg_nodes[s, 1] or n == seg_nodes[s, 2] or n == seg_nodes[s, 3]:
-            continue
-        # the grid's cells are cubes of the reach: keep only centroids within it
-        if wp.length_sq(centroid[s] - p) > radius * radius:
-            continue
-        if c < cap:
-            cand[i, c] = s
-        c += 1
+    for k in range(grids.shape[0]):
+        r = class_radius[k]
+        q = wp.hash_grid_query(grids[k], p, r)
+        l = int(0)
+        while wp.hash_grid_query_next(q, l):
+            s = class_start[k] + l
+            if within_reach(n, s, p, seg_nodes, seg_reach, centroid):
+                if c < cap:
+                    cand[i, c] = s
+                c += 1
     if c > cap:
         wp.atomic_add(overflow, 0, 1)
-        c = cap
+        c = -1
     cand_count[i] = c
 
 
@@ -98,6 +167,12 @@ def contact_candidates(grid: wp.uint64, origin: wp.vec3d, radius: float, slave_n
 def contact_nodes_to_segments(
     cand: wp.array2d(dtype=int),
     cand_count: wp.array(dtype=int),
+    grids: wp.array(dtype=wp.uint64),
+    class_radius: wp.array(dtype=float),
+    class_start: wp.array(dtype=int),
+    origin: wp.vec3d,
+    seg_reach: wp.array(dtype=float),
+    centroid: wp.array(dtype=wp.vec3),
     slave_nodes: wp.array(dtype=int),
     slave_half_thick: wp.array(dtype=float),
     seg_nodes: wp.array2d(dtype=int),
@@ -140,60 +215,33 @@ def contact_nodes_to_segments(
     best_pen = float(0.0)
     best_nrm = wp.vec3()
     best_w = wp.vec4()
-    for j in range(cand_count[i]):
+    hs = slave_half_thick[i]
+    nc = cand_count[i]
+    for j in range(wp.max(nc, 0)):
         s = cand[i, j]
-        a0 = seg_nodes[s, 0]
-        a1 = seg_nodes[s, 1]
-        a2 = seg_nodes[s, 2]
-        a3 = seg_nodes[s, 3]
-        # eroded elements leave the surface (seg_elem: shell index, or -1 - hex index)
-        el = seg_elem[s]
-        if el >= 0:
-            if sh_failed[el] != 0:
-                continue
-        elif hex_failed[-1 - el] != 0:
-            continue
-        # segment geometry relative to the slave node (float32 near the contact)
-        q0 = wp.vec3(x[a0] - xn)
-        q1 = wp.vec3(x[a1] - xn)
-        q2 = wp.vec3(x[a2] - xn)
-        q3 = wp.vec3(x[a3] - xn)
-        nrm = wp.cross(q2 - q0, q3 - q1)
-        ln = wp.length(nrm)
-        if ln <= 0.0:
-            continue
-        nrm = nrm / ln
-        o = wp.vec3()
-        c1, b1 = closest_on_triangle(o, q0, q1, q2)
-        c2, b2 = closest_on_triangle(o, q0, q2, q3)
-        c = c1
-        wv = wp.vec4(b1[0], b1[1], b1[2], 0.0)
-        if wp.length_sq(c2) < wp.length_sq(c1):
-            c = c2
-            wv = wp.vec4(b2[0], 0.0, b2[1], b2[2])
-        d = -c  # from the segment's closest point to the node
-        dn = wp.dot(d, nrm)
-        dist = wp.length(d)
-        hc = seg_half_thick[s] + slave_half_thick[i]
-        pen = float(0.0)
-        dirn = nrm
-        if seg_two_sided[s] != 0:
-            # shells: distance to the closest point (continuous from the face to its edges)
-            pen = hc - dist
-            if dist > 1.0e-6 * hc:
-                dirn = d / dist
-            elif dn < 0.0:
-                dirn = -nrm
-        else:
-            # solid faces: behind the face and over it (closest point inside the face)
-            if wp.abs(dn) < 0.999 * dist:
-                continue
-            pen = hc - dn
+        pen, dirn, wv = segment_penetration(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem, hex_failed,
+                                            sh_failed, x)
         if pen > best_pen:
             best = s
             best_pen = pen
             best_nrm = dirn
             best_w = wv
+    if nc < 0:  # more candidates than the list holds: walk the grids for this node
+        p = wp.vec3(xn - origin)
+        for k in range(grids.shape[0]):
+            r = class_radius[k]
+            q = wp.hash_grid_query(grids[k], p, r)
+            l = int(0)
+            while wp.hash_grid_query_next(q, l):
+                s = class_start[k] + l
+                if within_reach(n, s, p, seg_nodes, seg_reach, centroid):
+                    pen, dirn, wv = segment_penetration(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem,
+                                                        hex_failed, sh_failed, x)
+                    if pen > best_pen:
+                        best = s
+                        best_pen = pen
+                        best_nrm = dirn
+                        best_w = wv
     if ignore != 0:
         if init_pen[i] < 0.0:
             init_pen[i] = best_pen
