@@ -150,3 +150,32 @@ def test_idle_truck_settles_with_balanced_energy(tmp_path):
         assert 10.0 < sinks[-1] < 40.0, (name, sinks[-1])
     released = mass_report(model)["total"] * GRAVITY * np.mean(sinks)
     assert g[window, 2].mean() < 0.1 * released
+
+
+def test_truck_deck_round_trip(tmp_path):
+    """The idle truck written as an LS-DYNA deck (box beams as *INTEGRATION_BEAM ICST 5, target
+    masses as per-part *MAT_RIGID densities, tyre damping, self contact) reads back to the same
+    model: every part's and body's mass within 1e-6, the same element, joint, weld and contact
+    counts. Known difference (not asserted): the nodal masses of rigid-body nodes, which only
+    SOFT = 1 contact stiffness at those nodes uses, come from the nominal density in the builder
+    and from the scaled density in the deck; kinetic energy after 300 cycles differs by 5e-4."""
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "scenarios"))
+    import idle
+
+    from warpcrash.io.keyword import read, write
+
+    m1 = idle.build(self_contact=True).finalize("cpu")
+    write(m1, str(tmp_path / "truck.k"))
+    m2 = read(str(tmp_path / "truck.k")).finalize("cpu")
+    r1, r2 = mass_report(m1), mass_report(m2)
+    assert r2["total"] == pytest.approx(r1["total"], rel=1e-6)
+    for pid, mp in r1["parts"].items():
+        assert r2["parts"][pid] == pytest.approx(mp, rel=1e-6, abs=1e-9), pid
+    assert [b["mass"] for b in r2["bodies"]] == pytest.approx([b["mass"] for b in r1["bodies"]], rel=1e-6)
+    for attr in ("shell_count", "beam_count", "hex_count", "discrete_count", "joint_pair_count", "weld_count"):
+        assert getattr(m1, attr) == getattr(m2, attr), attr
+    assert len(m2.contacts) == 1 and m2.contacts[0].ignore == 1
+    assert m2.part_stiffness_damping.numpy().max() == pytest.approx(m1.part_stiffness_damping.numpy().max())

@@ -44,6 +44,7 @@ class RigidBodies:
     chunk_nodes: np.ndarray
     body_chunk_start: np.ndarray
     body_chunk_count: np.ndarray
+    density_scale: dict = None  # rigid part id -> density factor of its target mass (set_rigid_part_mass)
 
     @property
     def count(self) -> int:
@@ -240,7 +241,8 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
     return RigidBodies(labels=labels, first_part=first_part, mass=m, com=com, inertia=inertia, con=con,
                        node_body=node_body, pm_curve=pm_curve, pm_scale=pm_scale, v0=v_b, omega0=w_b, chunk_body=np.asarray(cb), chunk_start=np.asarray(cs),
                        chunk_count=np.asarray(cc), chunk_nodes=np.asarray(cn), body_chunk_start=np.asarray(bcs),
-                       body_chunk_count=np.asarray(bcc))
+                       body_chunk_count=np.asarray(bcc),
+                       density_scale={int(part_ids[pi]): float(f) for pi, f in rho_scale.items()})
 
 
 def _hex_points(P, rho):

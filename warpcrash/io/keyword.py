@@ -88,6 +88,7 @@ class DeckReader:
         self.unsupported: dict[str, list] = {}
         self.warnings: list[str] = []
         self._deferred = []
+        self._sections_deferred = []  # sections resolved after the whole deck (*INTEGRATION_BEAM may follow)
         self._stack: list[str] = []
         self.long = False
         self.i10 = False
@@ -97,6 +98,7 @@ class DeckReader:
         self._hg_default = None
         self.control_shell: dict = {}
         self.control_contact: dict = {}
+        self.integration_beam: dict = {}  # IRID -> (W, TF, D, TW) of ICST 5 sections
         self.coordinate_systems: dict = {}
         self.wall_count = 0
         self._gravity = {}
@@ -109,6 +111,8 @@ class DeckReader:
             if self.strict:
                 raise InputError(msg + " (--strict)")
             self._warn(msg)
+        for fn in self._sections_deferred:
+            fn()
         self._check_references()
         self._apply_control_shell()
         for fn in self._deferred:
@@ -619,6 +623,19 @@ def _section_beam(c: Ctx) -> None:
     ts1, ts2, tt1, tt2 = c.floats(k0 + 1, ["ts1", "ts2", "tt1", "tt2"])
     if int(elform) != 1:
         raise InputError(f"{c.where(c.cards[k0])}: ELFORM {int(elform)} is not supported yet (1: Hughes-Liu with CST 0 or 1)")
+    if qr < 0:  # a standard section of *INTEGRATION_BEAM -QR (which may come later in the deck)
+        irid, card, sid = int(-qr), c.cards[k0], int(secid) + c.tr.off("sec")
+
+        def apply():
+            if irid not in c.r.integration_beam:
+                raise InputError(f"{c.where(card)}: *INTEGRATION_BEAM {irid} is not defined")
+            w, tf, dd, tw = c.r.integration_beam[irid]
+            if abs(tf - tw) > 1e-9 * max(tf, tw):
+                raise InputError(f"{c.where(card)}: *INTEGRATION_BEAM {irid}: a box with flange TF {tf} and web TW {tw} "
+                                 "of different thickness is not supported yet")
+            _guard(c, card, c.r.b.add_section_beam, sid, "box", (w, dd, tf), shrf=shrf if shrf > 0 else 5.0 / 6.0)
+        c.r._sections_deferred.append(apply)
+        return
     if int(cst) == 0:
         shape, dims = "rectangle", (ts1, tt1)
     elif int(cst) == 1:
@@ -629,6 +646,17 @@ def _section_beam(c: Ctx) -> None:
         c.r.b.add_section_beam(int(secid) + c.tr.off("sec"), shape, dims, shrf=shrf if shrf > 0 else 5.0 / 6.0)
     except InputError as err:
         raise InputError(f"{c.where(c.cards[k0])}: {err}") from None
+
+
+def _integration_beam(c: Ctx) -> None:
+    """*INTEGRATION_BEAM: IRID, NIP, RA, ICST; ICST 5 (rectangular tubing) with W, TF, D, TW."""
+    cards = c.data_cards()
+    k0 = len(c.cards) - len(cards)
+    c.need(k0 + 2)
+    irid, nip, ra, icst = c.floats(k0, ["irid", "nip", "ra", "icst"])
+    if int(icst) != 5:
+        raise InputError(f"{c.where(c.cards[k0])}: ICST {int(icst)} is not supported yet (5: rectangular tubing)")
+    c.r.integration_beam[int(irid)] = tuple(c.floats(k0 + 1, ["w", "tf", "d", "tw"]))
 
 
 def _section_discrete(c: Ctx) -> None:
@@ -1371,6 +1399,7 @@ HANDLERS = {
     "CONTACT_AUTOMATIC_NODES_TO_SURFACE": _contact,
     "CONTROL_SHELL": _control_shell,
     "CONTROL_CONTACT": _control_contact,
+    "INTEGRATION_BEAM": _integration_beam,
     "CONTROL_TIMESTEP": _control_timestep,
     "CONTROL_HOURGLASS": _control_hourglass,
     "CONTROL_BULK_VISCOSITY": _control_bulk_viscosity,

@@ -35,6 +35,19 @@ def write(model, path: str) -> None:
     if not isinstance(b, ModelBuilder):
         raise InputError("write: needs a Model made by ModelBuilder.finalize or a ModelBuilder")
     out = ["*KEYWORD\n", "$ written by warpcrash; units as the model's (default mm, ms, kg, kN, GPa)\n"]
+    # rigid parts with a target mass (set_rigid_part_mass) get a *MAT_RIGID of their own, with
+    # the density that gives that mass (as the seed's mass parameters set densities)
+    part_mid = {pid: part.mid for pid, part in b.parts.items()}
+    extra_mats = []
+    if b.rigid_mass_targets:
+        rig = (model if isinstance(model, Model) else b.finalize("cpu")).rigid
+        next_mid = max(b.materials) + 1
+        for pid in sorted(b.rigid_mass_targets):
+            m0 = b.materials[b.parts[pid].mid]
+            params = dict(m0.params, ro=m0.params["ro"] * rig.density_scale.get(pid, 1.0))
+            extra_mats.append((next_mid, type(m0)(next_mid, m0.law, m0.keyword, params, m0.curve)))
+            part_mid[pid] = next_mid
+            next_mid += 1
     c = b.controls
     out += ["*CONTROL_TERMINATION\n", _row(c.end_time)]
     free_curve = [max(list(b.curves) + [0]) + 1]  # ids for the flat curves written here
@@ -77,7 +90,7 @@ def write(model, path: str) -> None:
         out.append(f"{nid:8d}{p[0]:16.9e}{p[1]:16.9e}{p[2]:16.9e}\n")
     for lcid, (x, y) in sorted(b.curves.items()):
         out += ["*DEFINE_CURVE\n", _row(lcid, 0, 1.0, 1.0, 0.0, 0.0)] + [_row(a, o) for a, o in zip(x, y)]
-    for mid, m in sorted(b.materials.items()):
+    for mid, m in sorted(b.materials.items()) + extra_mats:
         p = m.params
         kw = LAW_KEYWORD[m.law]
         out.append(kw + "\n")
@@ -118,8 +131,9 @@ def write(model, path: str) -> None:
             elif shape in ("circle", "tube"):
                 di = 0.0 if shape == "circle" else d[0] - 2 * d[1]
                 out += ["*SECTION_BEAM\n", _row(secid, 1, s["shrf"], 2, 1), _row(d[0], d[0], di, di)]
-            else:
-                raise InputError(f"write: *SECTION_BEAM {secid}: {shape} sections need ELFORM 1 with CST 2 (not written yet)")
+            else:  # box: a standard section ICST 5 (rectangular tubing W, TF, D, TW) of *INTEGRATION_BEAM
+                out += ["*SECTION_BEAM\n", _row(secid, 1, s["shrf"], -secid, 2), _row(0.0, 0.0, 0.0, 0.0)]
+                out += ["*INTEGRATION_BEAM\n", _row(secid, 0, 0.0, 5), _row(d[0], d[2], d[1], d[2])]
         elif s["kind"] == "discrete":
             out += ["*SECTION_DISCRETE\n", _row(secid, 0)]
     for hgid, (ihq, qm) in sorted(b.hourglass.items()):
@@ -127,7 +141,7 @@ def write(model, path: str) -> None:
             out += ["*HOURGLASS\n", _row(hgid, ihq, qm)]
     for pid, part in sorted(b.parts.items()):
         hg = part.hgid if part.hgid and part.hgid > 0 else 0
-        out += ["*PART\n", (part.title or f"part {pid}") + "\n", _row(pid, part.secid, part.mid, 0, hg)]
+        out += ["*PART\n", (part.title or f"part {pid}") + "\n", _row(pid, part.secid, part_mid[pid], 0, hg)]
     if b._hex_ids:
         out.append("*ELEMENT_SOLID\n")
         for eids, parts, conn in zip(b._hex_ids, b._hex_part, b._hex_conn):
