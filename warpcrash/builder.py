@@ -1347,7 +1347,6 @@ class ModelBuilder:
                 slave = np.arange(nn) if c["slave"] is None else node_index(c["slave"], f"*CONTACT {cid}")
             P = xyz[seg]
             diag = np.maximum(np.linalg.norm(P[:, 2] - P[:, 0], axis=1), np.linalg.norm(P[:, 3] - P[:, 1], axis=1))
-            hmax = float(np.concatenate(half).max()) + float(node_h[slave].max()) if len(slave) else 0.0
             # size classes (diagonal up to 2, 4, 8 x the median, and beyond), each in its own grid
             # with its own reach, so that a few coarse segments (a road, a rim band) do not set
             # every node's search radius; segments are stored class by class
@@ -1356,18 +1355,18 @@ class ModelBuilder:
             order = np.argsort(cls, kind="stable")
             seg, cls, diag = seg[order], cls[order], diag[order]
             half, two, elem, segk = ([np.concatenate(a)[order]] for a in (half, two, elem, segk))
+            # each segment's reach: half its diagonal (centroid to its farthest point), the thickness
+            # offsets, and a margin of half a diagonal for the motion between broad-phase rebuilds
+            # (10 cycles: safe below ~5% of the wave speed, ~300 m/s relative in steel); a class's
+            # grid reaches as far as its farthest-reaching segment
+            seg_reach = diag + half[0] + (float(node_h[slave].max()) if len(slave) else 0.0)
             class_start, class_count, class_radius = [], [], []
             for k in np.unique(cls):
                 sel = np.nonzero(cls == k)[0]
-                # reach: half a diagonal (centroid to the farthest point of a segment), the thickness
-                # offsets, and a margin of half a diagonal for the motion between broad-phase
-                # rebuilds (10 cycles: safe below ~5% of the wave speed, ~300 m/s relative in steel)
                 class_start.append(int(sel[0]))
                 class_count.append(len(sel))
-                class_radius.append(float(diag[sel].max() + hmax))
+                class_radius.append(float(seg_reach[sel].max()))
             radius = max(class_radius)
-            # each segment's own reach, the same terms with its own size and offset
-            seg_reach = diag + half[0] + (float(node_h[slave].max()) if len(slave) else 0.0)
             scale = c["slsfac"]
             out.append(ContactInterface(
                 cid=cid, kind=c["kind"], friction=c["friction"], sofscl=c["sofscl"], radius=float(radius),

@@ -83,7 +83,7 @@ def shell_frame(p0: wp.vec3, p1: wp.vec3, p2: wp.vec3, p3: wp.vec3):
 def elastic_plane_stress(de: vec6, E: float, nu: float):
     # plane-stress elastic stress of a strain (tensor shear components, zz left out)
     eb = E / (1.0 - nu * nu)
-    g2 = E / (1.0 + nu)
+    g2 = 2.0 * shear_modulus(E, nu)
     return vec6(eb * (de[0] + nu * de[1]), eb * (de[1] + nu * de[0]), 0.0, g2 * de[3], g2 * de[4], g2 * de[5])
 
 
