@@ -2,8 +2,8 @@
 
     python benchmarks/bench_cycle.py [--device cuda] [--sizes 10000,100000,1000000] [--cycles 200]
 
-Prints one table: elements, nodes, us/cycle (captured graph on CUDA), element-cycles/s, share of
-time per stage (device event timers around each stage, uncaptured), GPU memory of model+state,
+Prints one table: elements, nodes, us/cycle (captured graph on CUDA), element-cycles/s, device
+time of each stage (each captured alone and timed by events around its replay), GPU memory of model+state,
 bandwidth floor (bytes the cycle must move / measured device copy bandwidth) and ratio to it.
 Also checks that a captured and an uncaptured run give the same energies (glstat, 1e-6).
 """
@@ -81,6 +81,19 @@ def build_tube(n_target: int, device: str):
     return tube_crush.build(h=h).finalize(device)
 
 
+def build_truck(n_target: int, device: str):
+    """scenarios/idle.py: the default truck standing on the road under gravity, self contact on,
+    its element size chosen for about ``n_target`` elements (135k at 20 mm)."""
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenarios"))
+    import idle
+
+    h = min(150.0, 20.0 * (135_000 / n_target) ** 0.5)
+    return idle.build(h=h).finalize(device)
+
+
 def build_block(n_target: int, device: str, plastic: bool = True):
     n = max(int(round(n_target ** (1.0 / 3.0))), 1)
     nx, ny, nz = n, n, max(int(round(n_target / (n * n))), 1)
@@ -115,36 +128,40 @@ def copy_bandwidth(device: str) -> float:
 
 
 def time_stages(solver, s, device: str, cycles: int) -> dict:
-    """Per-stage device time [us/cycle] from events around each stage (uncaptured launches)."""
+    """Per-stage device time [us/cycle]. CUDA: each stage captured alone as a graph of ``cycles``
+    repetitions and timed by device events around its replay (so launch overhead counts as in the
+    captured cycle, not as uncaptured gaps). CPU: wall clock of plain calls."""
     stages = {"elements": solver.element_forces, "contact": solver.contact_forces, "time_step": solver.time_step,
               "nodes": solver.node_update}
+    scale = {}
     if solver.model.contacts:  # the broad phase runs once every CONTACT_REBUILD_CYCLES cycles
         from warpcrash.solver import CONTACT_REBUILD_CYCLES
 
         stages["broad"] = solver.rebuild_contact
         scale = {"broad": 1.0 / CONTACT_REBUILD_CYCLES}
-    else:
-        scale = {}
+    if solver.model.rigid_count or solver.model.joint_pair_count or solver.model.weld_count:
+        stages["constraints"] = lambda st: (solver.constraint_forces(st), solver.rigid_bodies(st))
     dev = wp.get_device(device)
     out = {}
-    if dev.is_cuda:
-        for name, fn in stages.items():
-            tot = 0.0
-            for _ in range(cycles):
-                e0 = wp.Event(device, enable_timing=True)
-                e1 = wp.Event(device, enable_timing=True)
-                wp.record_event(e0)
-                fn(s)
-                wp.record_event(e1)
-                wp.synchronize_event(e1)
-                tot += wp.get_event_elapsed_time(e0, e1)
-            out[name] = 1e3 * tot / cycles * scale.get(name, 1.0)
-        return out
     for name, fn in stages.items():
-        t0 = time.perf_counter()
-        for _ in range(cycles):
-            fn(s)
-        out[name] = 1e6 * (time.perf_counter() - t0) / cycles * scale.get(name, 1.0)
+        if dev.is_cuda:
+            with wp.ScopedCapture(device=dev) as cap:
+                for _ in range(cycles):
+                    fn(s)
+            wp.capture_launch(cap.graph)  # warm
+            e0 = wp.Event(device, enable_timing=True)
+            e1 = wp.Event(device, enable_timing=True)
+            wp.record_event(e0)
+            wp.capture_launch(cap.graph)
+            wp.record_event(e1)
+            wp.synchronize_event(e1)
+            us = 1e3 * wp.get_event_elapsed_time(e0, e1) / cycles
+        else:
+            t0 = time.perf_counter()
+            for _ in range(cycles):
+                fn(s)
+            us = 1e6 * (time.perf_counter() - t0) / cycles
+        out[name] = us * scale.get(name, 1.0)
     return out
 
 
@@ -158,7 +175,7 @@ def state_bytes(model, s) -> int:
 
 
 def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex", precrush: float = 0.0) -> dict:
-    build = {"shell": build_plate, "tube": build_tube, "hex": build_block}[kind]
+    build = {"shell": build_plate, "tube": build_tube, "hex": build_block, "truck": build_truck}[kind]
     model = build(n_target, device)
     solver = wc.ExplicitSolver(model)
     cuda = wp.get_device(device).is_cuda
@@ -173,13 +190,13 @@ def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex",
     wp.synchronize_device(device)
     us = 1e6 * (time.perf_counter() - t0) / cycles
     st = time_stages(solver, s, device, max(cycles // 10, 5))
-    tot = sum(st.values())
     floor_bytes = BYTES_PER_HEX * model.hex_count + BYTES_PER_NODE * model.node_count
     floor_bytes += BYTES_PER_SHELL * model.shell_count + (BYTES_PER_ROT_NODE * model.node_count if model.has_rotations else 0)
     floor_us = 1e6 * floor_bytes / bw if bw > 0 else float("nan")
     return dict(
         elements=model.element_count, nodes=model.node_count, us=us, ecps=model.element_count / (us * 1e-6),
-        share={k: v / tot for k, v in st.items()}, mem=state_bytes(model, s), floor=floor_us,
+        stages=st, mem=state_bytes(model, s), floor=floor_us, dt=float(s.dt.numpy()[1]),
+        overflow=int(solver.contact_overflow.numpy().sum()),
     )
 
 
@@ -201,7 +218,7 @@ def main():
     p.add_argument("--device", default="cuda" if wp.is_cuda_available() else "cpu")
     p.add_argument("--sizes", default=None)
     p.add_argument("--cycles", type=int, default=200)
-    p.add_argument("--kinds", default="hex,shell", help="problem families: hex (solid block), shell (plate), tube (crush with contact)")
+    p.add_argument("--kinds", default="hex,shell", help="problem families: hex (solid block), shell (plate), tube (crush with contact), truck (idle)")
     p.add_argument("--precrush", type=float, default=1.5, help="tube: simulated time [ms] before timing, so folds are in contact")
     a = p.parse_args()
     dev = a.device
@@ -211,16 +228,17 @@ def main():
     print(f"device {wp.get_device(dev).name}  copy bandwidth {bw / 1e12:.2f} TB/s  warp {wp.__version__}")
     if cuda:
         print(f"captured vs uncaptured glstat max rel diff: {captured_equals_uncaptured(dev):.2e}")
-    print(f"{'kind':>5} {'elements':>9} {'nodes':>9} {'us/cycle':>9} {'elem-cyc/s':>11} {'elem%':>6} {'cont%':>6} {'dt%':>5} {'node%':>6} {'mem MB':>7} {'floor us':>8} {'x floor':>7}")
+    print("stage columns: device us per cycle of each stage captured alone (broad = rebuild / CONTACT_REBUILD_CYCLES)")
+    print(f"{'kind':>5} {'elements':>9} {'nodes':>9} {'us/cycle':>9} {'elem-cyc/s':>11} {'elem':>6} {'cont':>6} {'broad':>6} {'dt':>5} {'node':>6} {'cons':>5} {'mem MB':>7} {'floor us':>8} {'x floor':>7}")
     for kind in a.kinds.split(","):
         for n in sizes:
             r = bench(n, dev, a.cycles if cuda else max(a.cycles // 10, 10), bw, kind, a.precrush if kind == "tube" else 0.0)
-            sh = r["share"]
-            cont = sh.get("contact", 0.0) + sh.get("broad", 0.0)
+            st = r["stages"]
             ratio = r["us"] / r["floor"] if math.isfinite(r["floor"]) else float("nan")
-            print(f"{kind:>5} {r['elements']:9d} {r['nodes']:9d} {r['us']:9.1f} {r['ecps']:11.3e} {100 * sh['elements']:6.1f} "
-                  f"{100 * cont:6.1f} {100 * sh['time_step']:5.1f} {100 * sh['nodes']:6.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}",
-                  flush=True)
+            print(f"{kind:>5} {r['elements']:9d} {r['nodes']:9d} {r['us']:9.1f} {r['ecps']:11.3e} {st['elements']:6.1f} "
+                  f"{st.get('contact', 0.0):6.1f} {st.get('broad', 0.0):6.1f} {st['time_step']:5.1f} {st['nodes']:6.1f} "
+                  f"{st.get('constraints', 0.0):5.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}"
+                  f"   (dt {1e3 * r['dt']:.3g} us, contact overflow {r['overflow']})", flush=True)
 
 
 if __name__ == "__main__":

@@ -51,8 +51,10 @@ def build(mass: float = MASS, diameter: float = 926.0, width: float = TYRE_WIDTH
     n_around = max(12, int(round(2.0 * math.pi * R / h / 2.0)) * 2)
     rim_c, rim_q, tc, tri = tyre_mesh((0.0, 0.0, R), R, RIM_RATIO * R, width, n_around, max(2, int(round(width / h))))
     nid = np.arange(1, len(tc) + 1)
-    b.add_nodes(nid, tc)  # the rim's rings are the tyre's first and last rings
-    rim = np.concatenate([nid[:n_around], nid[-n_around:]])
+    b.add_nodes(nid, tc)  # the rim's first and last rings are the tyre's (the beads)
+    mid = len(tc) + 1 + np.arange(len(rim_c) - 2 * n_around)
+    b.add_nodes(mid, rim_c[n_around:-n_around])
+    rim = np.concatenate([nid[:n_around], mid, nid[-n_around:]])
     b.add_shells(np.arange(1, len(rim_q) + 1), 1, rim[rim_q])
     if rigid_rim:
         b.set_rigid_part_mass(1, mass)

@@ -1355,11 +1355,12 @@ class ModelBuilder:
             order = np.argsort(cls, kind="stable")
             seg, cls, diag = seg[order], cls[order], diag[order]
             half, two, elem, segk = ([np.concatenate(a)[order]] for a in (half, two, elem, segk))
-            # each segment's reach: half its diagonal (centroid to its farthest point), the thickness
-            # offsets, and a margin of half a diagonal for the motion between broad-phase rebuilds
+            # each segment's reach: half its diagonal (centroid to its farthest point), its thickness
+            # offset, and a margin of half a diagonal for the motion between broad-phase rebuilds
             # (10 cycles: safe below ~5% of the wave speed, ~300 m/s relative in steel); a class's
-            # grid reaches as far as its farthest-reaching segment
-            seg_reach = diag + half[0] + (float(node_h[slave].max()) if len(slave) else 0.0)
+            # grid reaches as far as its farthest-reaching segment; the broad phase adds each slave
+            # node's own thickness offset (one thick beam must not widen every node's search)
+            seg_reach = diag + half[0]
             class_start, class_count, class_radius = [], [], []
             for k in np.unique(cls):
                 sel = np.nonzero(cls == k)[0]

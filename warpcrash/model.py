@@ -72,7 +72,7 @@ class ContactInterface:
     kind: str
     friction: float  # FS, static Coulomb coefficient
     sofscl: float
-    radius: float  # broad-phase reach [mm] (the largest of the size classes')
+    radius: float  # broad-phase reach of the segments [mm] (largest class reach; each slave node adds its half thickness)
     slave_nodes: wp.array
     slave_half_thick: wp.array  # shell offset of each slave node [mm]
     seg_nodes: wp.array  # (n_seg, 4)

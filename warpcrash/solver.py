@@ -7,6 +7,9 @@ read, so it can be captured in a CUDA graph:
     rigid    : rigid_body_gather -> rigid_body_update            (bodies' v, L, q at n+1/2 / n+1)
     nodes    : node_update                                       (a^n, v^{n+1/2}, x^{n+1})
     walls    : wall_force_partial x 2 -> moving_wall_update      (moving rigid walls only)
+
+With contact, every CONTACT_REBUILD_CYCLES cycles begin with the broad-phase rebuild (segment
+centroids, one hash-grid build per size class, candidate lists), captured in the same graph.
 """
 from __future__ import annotations
 
@@ -59,7 +62,9 @@ class ExplicitSolver:
             grids = []
             for n_k in counts:  # one hash grid per segment size class
                 dim = int(max(8, min(128, round(n_k ** (1.0 / 3.0) * 2))))
-                grids.append(wp.HashGrid(dim, dim, dim, device=model.device))
+                grid = wp.HashGrid(dim, dim, dim, device=model.device)
+                grid.reserve(max(n_k, 1))  # buffers allocated now: the rebuild is captured with the cycles
+                grids.append(grid)
             self._grids.append(grids)
             self._classes.append((wp.array(np.array([g.id for g in grids], np.uint64), dtype=wp.uint64, device=model.device),
                                   wp.array(np.asarray(radii, np.float32), dtype=float, device=model.device),
@@ -139,7 +144,7 @@ class ExplicitSolver:
             for grid, (start, n_k, r_k) in zip(grids, classes):
                 grid.build(cen[start:start + n_k], r_k)
             wp.launch(contact_candidates, c.slave_nodes.shape[0],
-                      inputs=[ids, radii, starts, wp.vec3d(*c.origin), c.slave_nodes, c.seg_nodes, c.seg_reach, cen, s.x],
+                      inputs=[ids, radii, starts, wp.vec3d(*c.origin), c.slave_nodes, c.slave_half_thick, c.seg_nodes, c.seg_reach, cen, s.x],
                       outputs=[cand, count, self.contact_overflow[k:k + 1]], device=m.device)
 
     def contact_forces(self, s: State) -> None:
@@ -234,38 +239,41 @@ class ExplicitSolver:
 
     # ------------------------------------------------------------------ many cycles
     def advance(self, s: State, cycles: int, use_graph: bool | None = None) -> None:
-        """Run ``cycles`` cycles with no host synchronisation; on CUDA as captured graphs
-        (one graph per State and power-of-two block size, replayed)."""
+        """Run ``cycles`` cycles with no host synchronisation; on CUDA as captured graphs (one per
+        State and block size, replayed). With contact the unit is a chunk: the broad-phase rebuild
+        followed by up to CONTACT_REBUILD_CYCLES cycles, the rebuild captured with its cycles."""
         dev = wp.get_device(self.model.device)
         if use_graph is None:
             use_graph = dev.is_cuda
-        if self.model.contacts:
-            done = 0
-            while done < cycles:
-                k = min(CONTACT_REBUILD_CYCLES, cycles - done)
-                self.rebuild_contact(s)
-                self._advance(s, k, use_graph, dev)
-                done += k
-            return
-        self._advance(s, cycles, use_graph, dev)
-
-    def _advance(self, s: State, cycles: int, use_graph: bool, dev) -> None:
-        if not use_graph:
-            for _ in range(cycles):
-                self.step(s)
-            return
-        remaining = cycles
-        block = 64
-        while remaining > 0:
-            while block > remaining:
+        chunk = CONTACT_REBUILD_CYCLES if self.model.contacts else 1
+        full, rest = divmod(cycles, chunk)
+        block = 64 // chunk if self.model.contacts else 64  # chunks per graph, halved down to what is left
+        while full > 0:
+            while block > full:
                 block //= 2
-            key = (id(s), block)
-            g = self._graphs.get(key)
-            if g is None:
-                with wp.ScopedCapture(device=dev) as cap:
-                    for _ in range(block):
-                        self.step(s)
-                g = cap.graph
-                self._graphs[key] = g
-            wp.capture_launch(g)
-            remaining -= block
+            self._run_block(s, block, chunk, use_graph, dev)
+            full -= block
+        if rest:
+            self._run_block(s, 1, rest, use_graph, dev)
+
+    def _chunk(self, s: State, cycles: int) -> None:
+        if self.model.contacts:
+            self.rebuild_contact(s)
+        for _ in range(cycles):
+            self.step(s)
+
+    def _run_block(self, s: State, chunks: int, cycles: int, use_graph: bool, dev) -> None:
+        """``chunks`` chunks of ``cycles`` cycles, replayed from a graph captured at first use."""
+        if not use_graph:
+            for _ in range(chunks):
+                self._chunk(s, cycles)
+            return
+        key = (id(s), chunks, cycles)
+        g = self._graphs.get(key)
+        if g is None:
+            with wp.ScopedCapture(device=dev) as cap:
+                for _ in range(chunks):
+                    self._chunk(s, cycles)
+            g = cap.graph
+            self._graphs[key] = g
+        wp.capture_launch(g)

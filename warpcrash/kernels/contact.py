@@ -122,20 +122,21 @@ def segment_penetration(s: int, xn: wp.vec3d, hs: float, seg_nodes: wp.array2d(d
 
 
 @wp.func
-def within_reach(n: int, s: int, p: wp.vec3, seg_nodes: wp.array2d(dtype=int), seg_reach: wp.array(dtype=float),
+def within_reach(n: int, s: int, p: wp.vec3, hs: float, seg_nodes: wp.array2d(dtype=int), seg_reach: wp.array(dtype=float),
                  centroid: wp.array(dtype=wp.vec3)):
     # a segment is a candidate of node n: not one of n's own, its centroid within the segment's
-    # reach (half its diagonal, the thickness offsets, half a diagonal of motion margin)
+    # reach (half its diagonal, its thickness offset, half a diagonal of motion margin) plus the
+    # node's own thickness offset hs
     if n == seg_nodes[s, 0] or n == seg_nodes[s, 1] or n == seg_nodes[s, 2] or n == seg_nodes[s, 3]:
         return False
-    r = seg_reach[s]
+    r = seg_reach[s] + hs
     return wp.length_sq(centroid[s] - p) <= r * r
 
 
 @wp.kernel
 def contact_candidates(grids: wp.array(dtype=wp.uint64), class_radius: wp.array(dtype=float),
                        class_start: wp.array(dtype=int), origin: wp.vec3d, slave_nodes: wp.array(dtype=int),
-                       seg_nodes: wp.array2d(dtype=int), seg_reach: wp.array(dtype=float), centroid: wp.array(dtype=wp.vec3),
+                       slave_half_thick: wp.array(dtype=float), seg_nodes: wp.array2d(dtype=int), seg_reach: wp.array(dtype=float), centroid: wp.array(dtype=wp.vec3),
                        x: wp.array(dtype=wp.vec3d), cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int),
                        overflow: wp.array(dtype=int)):
     """Broad phase, once per rebuild: the segments of every size class (one hash grid each, over
@@ -145,15 +146,16 @@ def contact_candidates(grids: wp.array(dtype=wp.uint64), class_radius: wp.array(
     i = wp.tid()
     n = slave_nodes[i]
     p = wp.vec3(x[n] - origin)
+    hs = slave_half_thick[i]
     c = int(0)
     cap = cand.shape[1]
     for k in range(grids.shape[0]):
-        r = class_radius[k]
+        r = class_radius[k] + hs
         q = wp.hash_grid_query(grids[k], p, r)
         l = int(0)
         while wp.hash_grid_query_next(q, l):
             s = class_start[k] + l
-            if within_reach(n, s, p, seg_nodes, seg_reach, centroid):
+            if within_reach(n, s, p, hs, seg_nodes, seg_reach, centroid):
                 if c < cap:
                     cand[i, c] = s
                 c += 1
@@ -229,12 +231,12 @@ def contact_nodes_to_segments(
     if nc < 0:  # more candidates than the list holds: walk the grids for this node
         p = wp.vec3(xn - origin)
         for k in range(grids.shape[0]):
-            r = class_radius[k]
+            r = class_radius[k] + hs
             q = wp.hash_grid_query(grids[k], p, r)
             l = int(0)
             while wp.hash_grid_query_next(q, l):
                 s = class_start[k] + l
-                if within_reach(n, s, p, seg_nodes, seg_reach, centroid):
+                if within_reach(n, s, p, hs, seg_nodes, seg_reach, centroid):
                     pen, dirn, wv = segment_penetration(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem,
                                                         hex_failed, sh_failed, x)
                     if pen > best_pen:

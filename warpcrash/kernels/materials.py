@@ -167,17 +167,17 @@ def crushable_foam_return(
 
 
 @wp.func
-def material_stress_update(
+def elastoplastic_stress_update(
     law: int,
     m: int,
     mats: MaterialTable,
     sig_old: vec6,
     de: vec6,
     eps_p: float,
-    rel_vol: float,
     curves: CurveTable,
 ):
-    # returns (sigma_new, eps_p_new, failed) for one stress point
+    # elastic (MAT_001) or J2 plasticity (MAT_024): returns (sigma_new, eps_p_new, failed); the laws
+    # of shells and beams (no volumetric state), also the start of the solid laws
     E = mats.params[m, P_E]
     nu = mats.params[m, P_NU]
     trial = hooke_increment(sig_old, de, E, nu)
@@ -190,7 +190,23 @@ def material_stress_update(
         if fail > 0.0 and ep >= fail:
             failed = 1
         return sig, ep, failed
-    if law == LAW_CRUSHABLE_FOAM:
-        sig = crushable_foam_return(trial, 1.0 - rel_vol, mats.params[m, P_TSC], mats.curve[m], curves)
-        return sig, eps_p, failed
     return trial, eps_p, failed
+
+
+@wp.func
+def material_stress_update(
+    law: int,
+    m: int,
+    mats: MaterialTable,
+    sig_old: vec6,
+    de: vec6,
+    eps_p: float,
+    rel_vol: float,
+    curves: CurveTable,
+):
+    # solids: returns (sigma_new, eps_p_new, failed) for one stress point; MAT_063 needs V/V0
+    if law == LAW_CRUSHABLE_FOAM:
+        trial = hooke_increment(sig_old, de, mats.params[m, P_E], mats.params[m, P_NU])
+        sig = crushable_foam_return(trial, 1.0 - rel_vol, mats.params[m, P_TSC], mats.curve[m], curves)
+        return sig, eps_p, int(0)
+    return elastoplastic_stress_update(law, m, mats, sig_old, de, eps_p, curves)

@@ -11,7 +11,7 @@ without hourglass control.
 import warp as wp
 
 from .common import BIG_DT, CurveTable, vec6, voigt_double_dot
-from .materials import LAW_RIGID, P_E, P_NU, P_RHO, MaterialTable, material_stress_update, shear_modulus
+from .materials import LAW_RIGID, P_E, P_NU, P_RHO, MaterialTable, elastoplastic_stress_update, shear_modulus
 
 wp.set_module_options({"enable_backward": False})
 
@@ -36,7 +36,7 @@ def plane_stress_update(
     nu = mats.params[m, P_NU]
     dz = -nu / (1.0 - nu) * (de[0] + de[1])
     d = vec6(de[0], de[1], dz, de[3], de[4], de[5])
-    s, ep, fl = material_stress_update(law, m, mats, s_old, d, eps_p, 1.0, curves)
+    s, ep, fl = elastoplastic_stress_update(law, m, mats, s_old, d, eps_p, curves)
     dz_prev = dz
     szz_prev = s[2]
     k33 = E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu))
@@ -48,7 +48,7 @@ def plane_stress_update(
         if ddz == 0.0:
             break
         d = vec6(de[0], de[1], dz, de[3], de[4], de[5])
-        s, ep, fl = material_stress_update(law, m, mats, s_old, d, eps_p, 1.0, curves)
+        s, ep, fl = elastoplastic_stress_update(law, m, mats, s_old, d, eps_p, curves)
         slope = (s[2] - szz_prev) / ddz
         if not (wp.abs(slope) >= 1.0e-3 * k33):  # also catches NaN
             slope = k33

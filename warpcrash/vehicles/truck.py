@@ -212,7 +212,7 @@ def tyre_mesh(centre, R: float, r_rim: float, width: float, n_around: int, n_wid
     """Rim band and pressurised tyre of one wheel about the y axis through ``centre``.
 
     Returns (rim coordinates, rim quads, tyre coordinates, tyre triangles as degenerate quads);
-    the tyre's first and last n_around points are the rim's two rings (the beads). The profile
+    the tyre's first and last n_around points are the rim's first and last rings (the beads). The profile
     in (y, r): bead at r_rim -> sidewall -> tread (n_width elements) -> sidewall -> bead, built
     at the unpressurised radius R0 = R / (1 + p R / (E t)), so that 850 kPa (membrane hoop strain
     p R / (E t)) inflates the tread to R. Every element is oriented inward, so the positive
@@ -225,8 +225,12 @@ def tyre_mesh(centre, R: float, r_rim: float, width: float, n_around: int, n_wid
     ang = 2.0 * np.pi * (np.arange(n_around) + 0.5) / n_around
     ring = np.stack([np.cos(ang), np.sin(ang)], 1)
     y0, y1 = wy - 0.5 * width, wy + 0.5 * width
-    rim_c = np.array([[xa + r_rim * c, y, zc + r_rim * sn] for y in (y0, y1) for c, sn in ring])
-    rim_q = np.array([[k, (k + 1) % n_around, n_around + (k + 1) % n_around, n_around + k] for k in range(n_around)])
+    # rim band: n_width + 1 rings across (segments near the mesh size: one band across the width
+    # would give rim segments of the tyre's width, and a contact reach that takes in the whole wheel)
+    rim_c = np.array([[xa + r_rim * c, y, zc + r_rim * sn] for y in np.linspace(y0, y1, n_width + 1) for c, sn in ring])
+    k = np.arange(n_around)
+    rim_q = np.concatenate([np.stack([j * n_around + k, j * n_around + (k + 1) % n_around,
+                                      (j + 1) * n_around + (k + 1) % n_around, (j + 1) * n_around + k], 1) for j in range(n_width)])
     R0 = R / (1.0 + TYRE_PRESSURE * R / (TYRE["e"] * THICKNESS["tyre"]))
     yy = np.linspace(y0, y1, n_width + 1)
     prof = [(y0, r_rim), (y0, 0.5 * (r_rim + R0))] + [(y, R0) for y in yy] + [(y1, 0.5 * (r_rim + R0)), (y1, r_rim)]
@@ -605,7 +609,7 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
             rim_n, _ = M.shells(p_rim, rim_c, rim_q)
             b.set_rigid_part_mass(p_rim, COMPONENT_MASS["rim_front" if front else "rim_rear"] * width / TYRE_WIDTH)
             # beads are the rim's nodes (first and last rings), the rest new
-            tn = np.concatenate([rim_n[:n_around], M.nodes(tc[n_around:-n_around]), rim_n[n_around:]])
+            tn = np.concatenate([rim_n[:n_around], M.nodes(tc[n_around:-n_around]), rim_n[-n_around:]])
             conn = tn[tq]
             teids = ids.elems(len(conn))
             b.add_shells(teids, p_tyre, conn)
