@@ -2,8 +2,9 @@
 road with friction 0.3, gravity on. The vehicle should travel 41.7 m straight, keep its speed and
 stay within its suspension stoppers. Measurement points as in scenarios/idle.py.
 
-Status (coarse mesh, no self contact): 41.35 m travelled, speed loss under 1.5%, energy ratio within
-0.1%, but a lateral drift of 85-330 mm (limit 100 mm): not yet validated (docs/TRUCK.md, Findings).
+Status (coarse mesh, no self contact): meets the issue's limits (tests/test_truck.py runs the full
+1.5 s: travel, lateral drift of the frame, cab and axle points, speed loss, stoppers); see
+docs/TRUCK.md, Findings, for the tyre facets and the bumper brace that made it so.
 Run: ``warpcrash run scenarios/linear_track.py``.
 """
 from __future__ import annotations

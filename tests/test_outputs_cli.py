@@ -125,3 +125,25 @@ def test_cli_mass_report(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "total mass 400.0000 kg" in text and "centre of gravity (-250.00" in text
     assert "front 2.943 kN, rear 0.981 kN" in text  # 400 kg g split 3:1
+
+
+def test_cli_export_writes_a_deck_that_reads_back(tmp_path, capsys):
+    """``warpcrash export``: a scenario written as one deck and as the seed's include files
+    (Main.k -> Vehicle_Main.k, Road_Main.k, ...) reads back with the same elements and mass (1e-9:
+    the same numbers written in 17 digits)."""
+    from warpcrash.cli import main
+    from warpcrash.io.keyword import read
+    from warpcrash.io.mass_report import mass_report
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    scen = os.path.join(root, "scenarios", "bar_impact.py")
+    assert main(["export", scen, str(tmp_path / "bar.k")]) == 0
+    assert main(["export", scen, str(tmp_path / "deck")]) == 0
+    printed = capsys.readouterr().out.split()
+    assert str(tmp_path / "deck" / "Main.k") in printed and str(tmp_path / "deck" / "Road_Main.k") in printed
+    ref = read(str(tmp_path / "bar.k")).finalize("cpu")
+    split = read(str(tmp_path / "deck" / "Main.k")).finalize("cpu")
+    assert split.hex_count == ref.hex_count > 0 and split.shell_count == ref.shell_count
+    assert abs(mass_report(split)["total"] - mass_report(ref)["total"]) <= 1e-9 * mass_report(ref)["total"]
+    assert len(split.wall_ids) == len(ref.wall_ids) == 1
+    assert main(["export", os.path.join(root, "scenarios", "missing.py"), str(tmp_path / "x.k")]) == 2

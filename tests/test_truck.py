@@ -152,11 +152,53 @@ def test_idle_truck_settles_with_balanced_energy(tmp_path):
     assert g[window, 2].mean() < 0.1 * released
 
 
+def test_linear_track_keeps_straight_speed_and_stoppers(tmp_path):
+    """Seed test 4.2 (CEN/TR 16303) on the coarse mesh (no self contact, as the idle test): the
+    default truck at 100 km/h for 1.5 s on the rigid road with friction 0.3. Issue 9: 41.7 m
+    travelled within 2% (the history points' x displacement), lateral drift under 100 mm (every
+    frame, cab and axle measurement point's y displacement), speed loss under 3% (the points' mean
+    x velocity over the last 50 ms against 100 km/h; the front bumper's point too: it was a sideways
+mechanism once), and the suspension between its stoppers (the
+    stopper elements C and D carry no force: exactly 0 inside their gaps). Measured: 41.6 m,
+    drift 10-25 mm, speed loss ~0.7%. Takes ~7 min on one CPU thread (the suite spreads over
+    the cores with pytest-xdist)."""
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "scenarios"))
+    import linear_track
+
+    from warpcrash.io.results import read_csv
+
+    b = linear_track.build(self_contact=False)
+    model = b.finalize("cpu")
+    wc.simulate(model, str(tmp_path))
+    _, g = read_csv(str(tmp_path / "glstat.csv"))
+    assert g[-1, 0] > 1499.0
+    assert g[1:, 10].min() > 0.98 and g[1:, 10].max() < 1.02
+    _, n = read_csv(str(tmp_path / "nodout.csv"))
+    T = linear_track.idle.truck(dict(VELKMH=100.0), self_contact=False)
+    v0 = 100.0 / 3.6  # mm/ms
+    for name in ("cab", "flatbed lead edge", "flatbed above rear axle", "flatbed rear end", "frame front left",
+                 "front axle", "rear axle", "front bumper"):
+        r = n[n[:, 1] == T.points[name]]
+        travel = r[0, 2] - r[-1, 2]
+        assert abs(travel - v0 * 1500.0) < 0.02 * v0 * 1500.0, (name, travel)
+        assert np.abs(r[:, 3] - r[0, 3]).max() < 100.0, (name, np.abs(r[:, 3] - r[0, 3]).max())
+        late = r[:, 0] >= 1450.0
+        assert -r[late, 5].mean() > 0.97 * v0, (name, r[late, 5].mean())
+    _, d = read_csv(str(tmp_path / "deforc.csv"))
+    stoppers = [e for sus in T.suspensions.values() for k, e in sus.items() if k in "CD"]
+    assert len(stoppers) == 8
+    assert np.abs(d[np.isin(d[:, 1], stoppers), 2]).max() == 0.0
+
+
 def test_truck_deck_round_trip(tmp_path):
-    """The idle truck written as an LS-DYNA deck (box beams as *INTEGRATION_BEAM ICST 5, target
-    masses as per-part *MAT_RIGID densities, tyre damping, self contact) reads back to the same
-    model: every part's and body's mass within 1e-6, the same element, joint, weld and contact
-    counts. Known difference (not asserted): the nodal masses of rigid-body nodes, which only
+    """The idle truck written as an LS-DYNA deck in the seed's file structure (Main.k including
+    Vehicle_Main.k and Road_Main.k, Vehicle_Main.k including Parameters.k, the section files and
+    the shared files; box beams as *INTEGRATION_BEAM ICST 5, target masses as per-part *MAT_RIGID
+    densities, tyre damping, self contact) reads back from Main.k to the same model: every part's
+    and body's mass within 1e-6, the same element, joint, weld and contact counts. Known difference (not asserted): the nodal masses of rigid-body nodes, which only
     SOFT = 1 contact stiffness at those nodes uses, come from the nominal density in the builder
     and from the scaled density in the deck; kinetic energy after 300 cycles differs by 5e-4."""
     import os
@@ -165,11 +207,18 @@ def test_truck_deck_round_trip(tmp_path):
     sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "scenarios"))
     import idle
 
-    from warpcrash.io.keyword import read, write
+    from warpcrash.io.keyword import read
+    from warpcrash.io.keyword_writer import write_files
 
     m1 = idle.build(self_contact=True).finalize("cpu")
-    write(m1, str(tmp_path / "truck.k"))
-    m2 = read(str(tmp_path / "truck.k")).finalize("cpu")
+    names = write_files(m1, str(tmp_path / "deck"))
+    seed = {"Main.k", "Vehicle_Main.k", "Road_Main.k", "Parameters.k", "Frame.k", "Wheels.k", "Drivetrain.k", "Cab.k",
+            "Flatbed.k", "Others.k", "Material.k", "Section.k", "Set.k", "Contact.k", "Curves.k"}
+    assert set(names) == seed
+    assert "R WHBASE,5090.0" in (tmp_path / "deck" / "Parameters.k").read_text()
+    wheels = (tmp_path / "deck" / "Wheels.k").read_text()
+    assert "*ELEMENT_SHELL" in wheels and "tyre front left" in wheels and "frame rails" not in wheels
+    m2 = read(str(tmp_path / "deck" / "Main.k")).finalize("cpu")
     r1, r2 = mass_report(m1), mass_report(m2)
     assert r2["total"] == pytest.approx(r1["total"], rel=1e-6)
     for pid, mp in r1["parts"].items():

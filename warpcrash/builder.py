@@ -111,6 +111,10 @@ class ModelBuilder:
         self.history_nodes: list[int] = []
         self.rigid_merges: list[tuple[int, int]] = []  # *CONSTRAINED_RIGID_BODIES (master, slave part)
         self.rigid_mass_targets: dict[int, float] = {}  # rigid part -> mass [kg] (density scaled)
+        # deck export in include files (keyword_writer.write_files): part id -> file, and the
+        # parameters written to Parameters.k (documentation: the mesh is already expanded)
+        self.part_file: dict[int, str] = {}
+        self.deck_parameters: dict[str, float] = {}
         self.rigid_motion: list[tuple[int, int, int, float]] = []  # prescribed rigid-body velocities
         self.nodal_rigid_bodies: list[tuple[int, np.ndarray]] = []  # *CONSTRAINED_NODAL_RIGID_BODY
         self.extra_nodes: list[tuple[int, np.ndarray]] = []  # *CONSTRAINED_EXTRA_NODES (part, nodes)

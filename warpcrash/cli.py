@@ -1,5 +1,5 @@
 """Command line: ``warpcrash run TARGET [--device cpu|cuda] [--end-time MS] [--out DIR]``,
-``warpcrash mass TARGET [--axles XF XR]``, ``view``, ``report``.
+``warpcrash mass TARGET [--axles XF XR]``, ``export TARGET OUT``, ``view``, ``report``.
 
 TARGET is a scenario script (Python, defines ``build() -> ModelBuilder``) or an LS-DYNA keyword
 deck (read by :mod:`warpcrash.io.keyword`, never executed). Input errors are
@@ -114,6 +114,32 @@ def cmd_mass(args) -> int:
     return 0
 
 
+def cmd_export(args) -> int:
+    """Write a scenario or deck as an LS-DYNA deck: one file (OUT ends in .k) or the seed's
+    include files in the folder OUT (parts in the files their builder assigned, else Others.k)."""
+    import warp as wp
+
+    wp.config.quiet = True
+    from .errors import InputError
+    from .io.keyword_writer import write, write_files
+
+    if not os.path.isfile(args.target):
+        print(f"warpcrash: no such file: {args.target}", file=sys.stderr)
+        return 2
+    try:
+        b = _load_target(args.target, False)
+        if args.out.endswith((".k", ".key", ".dyn")):
+            write(b, args.out)
+            print(args.out)
+        else:
+            for name in write_files(b, args.out):
+                print(os.path.join(args.out, name))
+    except InputError as e:
+        print(f"warpcrash: input error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
 def cmd_view(args) -> int:
     from .errors import InputError
     from .replay import view
@@ -157,6 +183,10 @@ def main(argv=None) -> int:
     ms.add_argument("target")
     ms.add_argument("--axles", type=float, nargs=2, metavar=("X_FRONT", "X_REAR"), help="axle x positions [mm]")
     ms.set_defaults(func=cmd_mass)
+    ex = sub.add_parser("export", help="write a scenario or deck as an LS-DYNA deck (OUT.k, or a folder of include files)")
+    ex.add_argument("target")
+    ex.add_argument("out", help="OUT.k: one file; a folder: Main.k and its include files (the seed's structure)")
+    ex.set_defaults(func=cmd_export)
     v = sub.add_parser("view", help="open a replay (.rrd or run folder) in the rerun viewer")
     v.add_argument("target")
     v.add_argument("--web", action="store_true", help="web viewer instead of the native one")

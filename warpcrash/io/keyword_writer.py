@@ -31,6 +31,11 @@ def _id_rows(ids) -> list[str]:
 
 def write(model, path: str) -> None:
     """Write ``model`` (a Model or the ModelBuilder it came from) to one deck file."""
+    with open(path, "w") as fh:
+        fh.writelines(_deck_lines(model))
+
+
+def _deck_lines(model) -> list[str]:
     b = model.source if isinstance(model, Model) else model
     if not isinstance(b, ModelBuilder):
         raise InputError("write: needs a Model made by ModelBuilder.finalize or a ModelBuilder")
@@ -277,8 +282,129 @@ def write(model, path: str) -> None:
         out.append("*DATABASE_HISTORY_NODE\n")
         out += _id_rows(b.history_nodes)
     out.append("*END\n")
-    with open(path, "w") as fh:
-        fh.writelines(out)
+    return out
+
+
+# the seed's file structure (report section 2, fig. 1): Main.k includes the vehicle, the road and
+# the barrier; the vehicle's main file includes its parameters, one file per major section and
+# the shared files (materials, sections, sets, contacts, curves)
+_SHARED_FILES = ("Curves.k", "Material.k", "Section.k", "Set.k")
+_ROW_FILES = {"*MAT_": "Material.k", "*SECTION_": "Section.k", "*INTEGRATION_BEAM": "Section.k", "*SET_": "Set.k",
+              "*DEFINE_CURVE": "Curves.k", "*CONTACT_": "Contact.k", "*CONTROL_CONTACT": "Main.k",
+              "*CONTROL_": "Main.k", "*DATABASE_": "Main.k", "*DAMPING_GLOBAL": "Main.k", "*LOAD_BODY_": "Main.k",
+              "*BOUNDARY_": "Main.k", "*RIGIDWALL_": "Road_Main.k", "*INITIAL_VELOCITY": "Vehicle_Main.k",
+              "*HOURGLASS": "Vehicle_Main.k", "*DAMPING_PART_STIFFNESS": "Vehicle_Main.k"}
+
+
+def _blocks(lines: list[str]) -> list[list[str]]:
+    out = []
+    for ln in lines:
+        if ln.startswith("*"):
+            out.append([ln])
+        elif out:
+            out[-1].append(ln)
+    return out
+
+
+def _first_int(row: str) -> int:
+    return int(row.split(",")[0])
+
+
+def write_files(model, out_dir: str, part_file: dict | None = None, parameters: dict | None = None,
+                main: str = "Main.k") -> list[str]:
+    """Write ``model`` as the seed's set of include files in ``out_dir`` and return their names.
+
+    ``part_file`` maps part ids to the section file of their elements (e.g. 'Frame.k'); nodes go
+    with the first element that uses them, rigid-body extra nodes and joint stiffness with their
+    part, joints and spotwelds with their first node, everything else of the vehicle to
+    Others.k. ``main`` (controls, outputs, gravity, history nodes) includes Vehicle_Main.k
+    (initial velocity, hourglass, damping; it includes Parameters.k with ``parameters`` as
+    *PARAMETER, the shared files, the section files, Others.k and Contact.k) and Road_Main.k
+    (the rigid walls); the parameters document the vehicle, the mesh is already expanded.
+    Without ``part_file`` / ``parameters``: the builder's ``part_file`` / ``deck_parameters``."""
+    import os
+
+    b = model.source if isinstance(model, Model) else model
+    part_file = b.part_file if part_file is None else part_file
+    parameters = b.deck_parameters if parameters is None else parameters
+    os.makedirs(out_dir, exist_ok=True)
+
+    names = set(part_file.values()) | {main}
+    for fname in names:
+        if os.path.basename(fname) != fname or not fname.endswith(".k"):
+            raise InputError(f"write_files: {fname!r} must be a plain file name ending in .k")
+    blocks = _blocks(_deck_lines(model))
+    files: dict[str, list[str]] = {}
+
+    def put(fname, lines):
+        files.setdefault(fname, []).extend(lines)
+
+    # node -> file: the file of the first element (by part) that uses it
+    node_file: dict[int, str] = {}
+    for blk in blocks:
+        kw = blk[0].strip()
+        if kw in ("*ELEMENT_SOLID", "*ELEMENT_SHELL", "*ELEMENT_BEAM", "*ELEMENT_DISCRETE"):
+            for row in blk[1:]:
+                f = row.split(",")
+                fn = part_file.get(int(f[1]), "Others.k")
+                for n in f[2:10 if kw == "*ELEMENT_SOLID" else 6 if kw == "*ELEMENT_SHELL" else 4]:
+                    node_file.setdefault(int(n), fn)
+    for blk in blocks:
+        kw = blk[0].strip()
+        if kw in ("*KEYWORD", "*END") or kw.startswith("$"):
+            continue
+        rows = blk[1:]
+        if kw == "*NODE":
+            per: dict[str, list[str]] = {}
+            for row in rows:
+                per.setdefault(node_file.get(int(row[:8]), "Others.k"), []).append(row)
+            for fn, rr in per.items():
+                put(fn, [blk[0]] + rr)
+        elif kw.startswith("*ELEMENT_") and kw != "*ELEMENT_MASS":
+            per = {}
+            for row in rows:
+                per.setdefault(part_file.get(int(row.split(",")[1]), "Others.k"), []).append(row)
+            for fn, rr in per.items():
+                put(fn, [blk[0]] + rr)
+        elif kw == "*ELEMENT_MASS":
+            per = {}
+            for row in rows:
+                per.setdefault(node_file.get(int(row.split(",")[1]), "Others.k"), []).append(row)
+            for fn, rr in per.items():
+                put(fn, [blk[0]] + rr)
+        elif kw == "*PART":
+            put(part_file.get(_first_int(rows[1]), "Others.k"), blk)
+        elif kw in ("*CONSTRAINED_EXTRA_NODES_SET", "*CONSTRAINED_NODAL_RIGID_BODY"):
+            put(part_file.get(_first_int(rows[0]), "Others.k"), blk)
+        elif kw == "*CONSTRAINED_JOINT_STIFFNESS_GENERALIZED":
+            put(part_file.get(int(rows[0].split(",")[1]), "Others.k"), blk)
+        elif kw.startswith("*CONSTRAINED_JOINT_") or kw.startswith("*CONSTRAINED_SPOTWELD"):
+            put(node_file.get(_first_int(rows[1]), "Others.k"), blk)
+        else:
+            fn = next((f for k, f in _ROW_FILES.items() if kw.startswith(k)), "Others.k")
+            put(main if fn == "Main.k" else fn, blk)
+    section_files = [f for f in dict.fromkeys(part_file.values()) if f in files]
+    vm = ["*KEYWORD\n", "$ the vehicle: parameters, shared files, sections (warpcrash, seed file structure)\n"]
+    if parameters:
+        files["Parameters.k"] = ["*PARAMETER\n"] + [f"R {k},{_f(v)}\n" for k, v in parameters.items()]
+        vm += ["*INCLUDE\n", "Parameters.k\n"]
+    for fn in dict.fromkeys(list(_SHARED_FILES) + section_files + ["Others.k", "Contact.k"]):
+        if fn in files and fn != "Vehicle_Main.k":
+            vm += ["*INCLUDE\n", fn + "\n"]
+    vm += files.pop("Vehicle_Main.k", []) + ["*END\n"]
+    mainl = ["*KEYWORD\n", "$ written by warpcrash; units as the model's (default mm, ms, kg, kN, GPa)\n",
+             "*INCLUDE\n", "Vehicle_Main.k\n"]
+    if "Road_Main.k" in files:
+        mainl += ["*INCLUDE\n", "Road_Main.k\n"]
+    mainl += files.pop(main, []) + ["*END\n"]
+    written = [main, "Vehicle_Main.k"]
+    for fn, lines in [(main, mainl), ("Vehicle_Main.k", vm)] + sorted(files.items()):
+        if fn not in (main, "Vehicle_Main.k"):
+            lines = ["*KEYWORD\n"] + lines + ["*END\n"]
+            written.append(fn)
+        with open(os.path.join(out_dir, fn), "w") as fh:
+            fh.writelines(lines)
+    return written
 
 
 def _wall_cards(w, sid: int) -> list:

@@ -78,6 +78,11 @@ OIL_PAN = dict(ro=7.85e-6, e=210.0, pr=0.28, sigy=0.3, etan=1.5, fail=0.5)
 HOLDER = dict(ro=7.85e-6, e=210.0, pr=0.30, sigy=0.2, etan=1.0, fail=5.0)  # box holders, engine mounts
 WINDOW = dict(ro=2.5e-6, e=72.0, pr=0.22)
 TYRE = dict(ro=1.5e-6, e=0.3, pr=0.45)  # E, nu from the seed; rubber + cords ~1.5 t/m^3
+# elements around a tyre at least, whatever the mesh size: a tyre of n facets rolls like a polygon,
+# each tread node landing at v sin(pi / n) (20 facets at 150 mm: 4.4 m/s at 100 km/h, a 185 Hz
+# hammering that steered the coarse truck and cost speed); 64 facets (45 mm tread elements, whose
+# time step stays above the steel's) land at 1.4 m/s
+TYRE_MIN_AROUND = 64
 THICKNESS = dict(cab=1.0, window=5.0, flatbed=3.0, bumper=4.0, tyre=20.0, radiator=2.0, oil_pan=2.0, rigid=2.0)
 
 # Fixed component masses [kg] of parts the report models as rigid without a mass parameter:
@@ -465,6 +470,17 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
             M.beams(p_bre, arm, (0.0, 0.0, 1.0))
             weld(arm[0], bn)
             weld(arm[-1], end, p["FRBMPSN"], p["FRBMPSS"])
+    # those arms lie in the two rails' vertical planes and the welds carry no moment: sideways the
+    # bumper would be a parallelogram mechanism (it swung 80 mm on the linear track); a V in plan
+    # from the bumper's top centre to both rail ends braces it
+    bc_top = M.nearest(bmp, np.array([0.0, 0.0, z1]))
+    T.points["front bumper"] = int(bc_top)
+    for s in (-1, 1):
+        end = rail_node(s, x_rail[0], "top")
+        arm = M.line(M.xyz[bc_top], M.xyz[end], max(1, M.n(float(np.linalg.norm(M.xyz[end] - M.xyz[bc_top])))))
+        M.beams(p_bre, arm, (0.0, 0.0, 1.0))
+        weld(arm[0], bc_top)
+        weld(arm[-1], end, p["FRBMPSN"], p["FRBMPSS"])
     p_rub = part("rear underrun bar", "bumper", beam_sec("box", (60.0, 100.0, 4.0)), mat("steel3", "plastic", m=STEEL3))
     xu = x_rail[1] - 50.0
     bar = M.line((xu, -0.5 * CAB_WIDTH + 100.0, p["RBMPZPOS"]), (xu, 0.5 * CAB_WIDTH - 100.0, p["RBMPZPOS"]), M.n(CAB_WIDTH, 4))
@@ -518,7 +534,7 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
     # ---- axles, guides, knuckles, wheels, suspensions
     half_track = 0.5 * p["WHTRCK"]
     r_rim = RIM_RATIO * R
-    n_around = max(12, int(round(2.0 * math.pi * R / h / 2.0)) * 2)
+    n_around = max(TYRE_MIN_AROUND, int(round(2.0 * math.pi * R / h / 2.0)) * 2)
     p_fax = part("front axle", "axles", b.add_section_solid(ids.pid() + 20000), mat("frame", "plastic", m=STEEL1, se=e_f, sy=y_f), hg=hg)
     na = M.n(2.0 * half_track, 4)
     ac, aq, _ = hex_block(1, na, 1, (100.0, 2.0 * half_track, 100.0), (xf - 50.0, -half_track, R - 50.0))
@@ -715,6 +731,9 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
     if self_contact:
         # IGNORE 1: parts joined by welds and shared edges start within each other's thickness
         b.add_contact(first_id * 1000 + 1, "single_surface", parts=T.contact_parts, friction=0.3, ignore=1)
+    # deck export in the seed's include files (write_deck, warpcrash export)
+    b.part_file.update({pid: SEED_FILES.get(g, "Others.k") for g, pids in T.part_groups.items() for pid in pids})
+    b.deck_parameters.update({k: float(v) for k, v in p.items() if isinstance(v, (int, float))})
     return T
 
 
@@ -827,3 +846,20 @@ def set_travel(T: Truck, velkmh: float | None = None) -> None:
     T.builder.set_initial_velocity("all", (-v, 0.0, 0.0))
     for w in T.wheels:
         T.builder.set_initial_velocity(w["nodes"], (-v, 0.0, 0.0), omega=(0.0, -v / R, 0.0), center=w["centre"])
+
+
+# seed report section 2: the vehicle's major sections, one include file each
+SEED_FILES = {"frame": "Frame.k", "bumper": "Frame.k", "mounts": "Cab.k", "cab": "Cab.k", "flatbed": "Flatbed.k",
+              "cargo": "Flatbed.k", "engine": "Drivetrain.k", "axles": "Drivetrain.k", "suspension": "Drivetrain.k",
+              "wheels": "Wheels.k", "boxes": "Others.k"}
+
+
+def write_deck(T: Truck, out_dir: str) -> list[str]:
+    """Export the truck (with whatever the scenario added: road, gravity, travel velocity) as an
+    LS-DYNA deck in the seed's file structure: Main.k -> Vehicle_Main.k (Parameters.k with the
+    main parameters, Frame.k, Wheels.k, Drivetrain.k, Cab.k, Flatbed.k, Others.k, Material.k,
+    Section.k, Set.k, Contact.k, Curves.k) and Road_Main.k. Returns the file names. (The same
+    as ``warpcrash export SCENARIO DIR``: build_truck records the files on its builder.)"""
+    from ..io.keyword_writer import write_files
+
+    return write_files(T.builder, out_dir)
