@@ -1,0 +1,136 @@
+"""The shell element kernel alone, timed under variants of its source (a measurement tool, not
+product code): what the scatter atomics, the through-thickness loop, the block size and float32
+positions/velocities cost. Each variant is the package's kernels/shell_bt.py with a textual
+change, loaded as its own module; all run on the same plate state (bench_cycle.build_plate).
+
+    python benchmarks/bench_kernel_variants.py [--n 1000000] [--extra OLD_SHELL_BT.py]
+
+Variants: base (as shipped), block 128 / 64 (launch block size), no-atomics (forces stored,
+not added: a race, timing only: the bound on the scatter cost), nip1 (one point through the
+thickness), f32-xv (positions and velocities read as float32: the element side of the
+float32-only alternative), and a node-update pair (x += v dt, v += f/m dt with float64 or float32
+x and v: the node side of it). ``--extra`` times another shell_bt.py source (e.g. an older one).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import os
+import sys
+import tempfile
+
+import numpy as np
+import warp as wp
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import bench_cycle  # noqa: E402
+
+import warpcrash as wc  # noqa: E402
+
+
+def load_variant(name: str, text: str):
+    text = text.replace("from .", "from warpcrash.kernels.")
+    d = tempfile.mkdtemp()
+    p = os.path.join(d, name + ".py")
+    with open(p, "w") as fh:
+        fh.write(text)
+    spec = importlib.util.spec_from_file_location(name, p)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@wp.kernel
+def integrate_f64(x: wp.array(dtype=wp.vec3d), v: wp.array(dtype=wp.vec3d), f: wp.array(dtype=wp.vec3),
+                  mass: wp.array(dtype=float), h: float):
+    # central difference: v += f/m h, x += v h (float64 state)
+    i = wp.tid()
+    vn = v[i] + wp.vec3d(f[i] * (h / mass[i]))
+    v[i] = vn
+    x[i] = x[i] + vn * wp.float64(h)
+
+
+@wp.kernel
+def integrate_f32(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), f: wp.array(dtype=wp.vec3),
+                  mass: wp.array(dtype=float), h: float):
+    # the same with float32 state
+    i = wp.tid()
+    vn = v[i] + f[i] * (h / mass[i])
+    v[i] = vn
+    x[i] = x[i] + vn * h
+
+
+def time_graph(fn, reps: int, dev) -> float:
+    """Device us per call: ``reps`` calls captured as one graph, timed by events (CPU: wall clock)."""
+    fn()
+    if dev.is_cpu:
+        import time
+
+        t0 = time.perf_counter()
+        for _ in range(reps):
+            fn()
+        return 1e6 * (time.perf_counter() - t0) / reps
+    with wp.ScopedCapture(device=dev) as cap:
+        for _ in range(reps):
+            fn()
+    wp.capture_launch(cap.graph)
+    e0 = wp.Event(dev, enable_timing=True)
+    e1 = wp.Event(dev, enable_timing=True)
+    wp.record_event(e0)
+    wp.capture_launch(cap.graph)
+    wp.record_event(e1)
+    wp.synchronize_event(e1)
+    return 1e3 * wp.get_event_elapsed_time(e0, e1) / reps
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--n", type=int, default=1_000_000)
+    ap.add_argument("--extra", default=None)
+    ap.add_argument("--device", default="cuda")
+    a = ap.parse_args()
+    dev = wp.get_device(a.device)
+    src = open(os.path.join(HERE, "..", "warpcrash", "kernels", "shell_bt.py")).read()
+    variants = {
+        "base": (src, 256, None, False),
+        "block 128": (src, 128, None, False),
+        "block 64": (src, 64, None, False),
+        "no-atomics": (src.replace("wp.atomic_add(f, n, fg)", "f[n] = fg").replace("wp.atomic_add(moment, n, mg)", "moment[n] = mg"),
+                       256, None, False),
+        "nip1": (src, 256, 1, False),
+        "f32-xv": (src.replace("x: wp.array(dtype=wp.vec3d),", "x: wp.array(dtype=wp.vec3),")
+                   .replace("v: wp.array(dtype=wp.vec3d),", "v: wp.array(dtype=wp.vec3),")
+                   .replace("* wp.float64(0.25)", "* 0.25"), 256, None, True),
+    }
+    if a.extra:
+        variants["extra"] = (open(a.extra).read(), 256, None, False)
+    model = bench_cycle.build_plate(a.n, a.device)
+    solver = wc.ExplicitSolver(model)
+    s = model.state()
+    solver.advance(s, 64)
+    wp.synchronize()
+    m = model
+    x32 = wp.array(s.x.numpy().astype(np.float32), dtype=wp.vec3, device=dev)
+    v32 = wp.array(s.v.numpy().astype(np.float32), dtype=wp.vec3, device=dev)
+    print(f"device {dev.name}  shells {m.shell_count}  nodes {m.node_count}  warp {wp.__version__}")
+    print(f"{'variant':>12} {'block':>5} {'us':>8}")
+    for k, (text, bd, nip, f32) in variants.items():
+        K = load_variant("shell_variant_" + k.replace(" ", "_").replace("-", "_"), text).shell_bt_forces
+        nip_arr = m.part_nip if nip is None else wp.array(np.full(m.part_nip.shape[0], nip, np.int32), dtype=int, device=dev)
+        xa, va = (x32, v32) if f32 else (s.x, s.v)
+        args = dict(inputs=[m.sh_nodes, m.sh_part, m.sh_ip_offset, m.part_mat, m.part_hg_type, m.part_hg_coef,
+                            m.part_ip_start, nip_arr, m.part_shear_factor, m.part_stiffness_damping, m.part_thick_update,
+                            m.quad_z, m.quad_w, m.mats, m.curves, xa, va, s.omega, s.dt, m.dt_offsets["shell"]],
+                    outputs=[s.sh_thick, s.sh_stress, s.sh_eps_p, s.sh_hg, s.sh_ie, s.sh_hge, s.sh_failed, s.f, s.moment,
+                             s.elem_dt])
+        us = time_graph(lambda: wp.launch(K, m.shell_count, device=dev, block_dim=bd, **args), 5 if dev.is_cpu else 50, dev)
+        print(f"{k:>12} {bd:5d} {us:8.1f}", flush=True)
+    for name, K, xa, va in (("node f64", integrate_f64, s.x, s.v), ("node f32", integrate_f32, x32, v32)):
+        us = time_graph(lambda: wp.launch(K, m.node_count, inputs=[xa, va, s.f, m.mass, 1e-6], device=dev), 5 if dev.is_cpu else 50, dev)
+        print(f"{name:>12} {256:5d} {us:8.1f}", flush=True)
+
+
+if __name__ == "__main__":
+    wp.config.quiet = True
+    main()
