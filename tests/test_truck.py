@@ -159,8 +159,8 @@ def test_linear_track_keeps_straight_speed_and_stoppers(tmp_path):
     frame, cab and axle measurement point's y displacement), speed loss under 3% (the points' mean
     x velocity over the last 50 ms against 100 km/h; the front bumper's point too: it was a sideways
 mechanism once), and the suspension between its stoppers (the
-    stopper elements C and D carry no force: exactly 0 inside their gaps). Measured: 41.6 m,
-    drift 10-25 mm, speed loss ~0.7%. Takes ~7 min on one CPU thread (the suite spreads over
+    stopper elements C and D carry no force: exactly 0 inside their gaps). Measured: 41.55 m,
+    drift 23 (rear end) to 49 mm (cab, bumper), speed loss 0.4%, energy ratio 0.99998-1. Takes ~7 min on one CPU thread (the suite spreads over
     the cores with pytest-xdist)."""
     import os
     import sys
