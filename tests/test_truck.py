@@ -86,6 +86,29 @@ def test_suspension_and_crash_parameters_reach_their_elements():
     assert 123.0 in sn and 33.0 in ss
 
 
+def test_velocity_and_turning_parameters_set_the_motion_and_the_steering():
+    # seed 3.9: VELKMH gives every node the translation -V x (V = VELKMH / 3.6 mm/ms) and the
+    # wheels also the spin omega_y = -V / R (R = WHODIA / 2: rolling without slip); the turning
+    # group sets both kingpins' spring, damper and bound (exact: the values are copied)
+    from warpcrash.vehicles.truck import set_travel
+
+    T = build_truck(dict(VELKMH=48.0, FTSPRING=2000.0, FTDAMP=1.0e5, FSPTB=0.3), h=H, self_contact=False)
+    set_travel(T)
+    m = T.builder.finalize("cpu")
+    s = m.state()
+    v, x = s.v.numpy(), s.x.numpy()
+    V, R = 48.0 / 3.6, 0.5 * T.params["WHODIA"]
+    idx = {int(n): i for i, n in enumerate(m.node_ids)}
+    fr = idx[T.points["frame front left"]]
+    assert v[fr] == pytest.approx([-V, 0.0, 0.0], abs=1e-9)
+    w = T.wheels[0]
+    nodes = np.array([idx[int(n)] for n in w["nodes"]])
+    expect = np.array([-V, 0.0, 0.0]) + np.cross([0.0, -V / R, 0.0], x[nodes] - np.asarray(w["centre"]))
+    assert np.abs(v[nodes] - expect).max() < 1e-6 * V
+    js = T.builder.joint_stiffness
+    assert len(js) == 2 and all((j["k"], j["c"], j["stop"]) == (2000.0, 1.0e5, 0.3) for j in js)
+
+
 def test_absurd_truck_is_refused_naming_the_parameters():
     with pytest.raises(InputError, match="CRGXSIZ"):
         build_truck(dict(CRGXSIZ=8000.0), h=H)
