@@ -4,7 +4,10 @@ vertically (*MAT_RIGID CMO 1, CON1 4, CON2 7), gravity, the rigid road as a ston
 
 A 5 s CPU reproduction of the truck's open energy problem (docs/TRUCK.md): without the tyre
 damping (``damping=0``) and the default 1500 kg, total - external work grows exponentially from
-the start (0.1, 0.5, 2.4, 30, 250 J at 0.1, 0.3, 0.6, 0.8, 0.9 s; +35 kJ by 1.5 s). The same
+the start (session 4: 0.1, 0.5, 2.4, 30, 250 J at 0.1, 0.3, 0.6, 0.8, 0.9 s; +35 kJ by 1.5 s;
+session 5, same command: 0.16, 0.5, 1.5, 2.5, 3.1, 12 J at 0.1, 0.3, 0.6, 0.8, 0.9, 1.5 s, a
+doubling every ~0.3 s, the same with the session-4 code, so the earlier figures came from another
+setting; an in-plane frame on the diagonals' bisector instead of side 1-2 changed nothing). The same
 happens with quads (slower), with road friction 0, with a penalty contact road instead of the
 stonewall, with 1 instead of 2 points through the thickness and at a 4x smaller time step; it
 does not happen without pressure, without the road (free wheel), and is slow with the rim held
