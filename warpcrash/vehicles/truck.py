@@ -455,6 +455,7 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
         target = np.array([xm, fy * yw, zc0])
         b.add_mass(eid_mass + k, M.nearest(floor, target), p["CABADMAS"] / 6.0)
     T.points["cab"] = M.nearest(cab_nodes, np.array([CAB_X[0], 0.0, zc0 + CAB_HEIGHT]))
+    T.points["cab rear"] = M.nearest(cab_nodes, np.array([CAB_X[1], 0.0, zc0 + 0.5 * CAB_HEIGHT]))
 
     # ---- front bumper on its reinforcement beam, welded to the rail front ends
     p_bmp = part("front bumper", "bumper", shell_sec(THICKNESS["bumper"]), mat("plastic", "plastic", m=PLASTIC), hg=hg)
@@ -718,7 +719,12 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
     T.points["frame front left"] = rail_node(1, x_rail[0], "top")
     T.points["front axle"] = body_nodes[xf][0]
     T.points["rear axle"] = body_nodes[xr][0]
-    b.add_history_nodes(list(T.points.values()))
+    # the bollard test's points (seed 4.5, fig. 66): M1, M2 on the cab (here its front top and the
+    # rear wall's middle: the figure's exact spots are not given in numbers), M3 on the front
+    # bumper, M4 and M5 on the front and rear axle axes
+    for mk, name in (("M1", "cab"), ("M2", "cab rear"), ("M3", "front bumper"), ("M4", "front axle"), ("M5", "rear axle")):
+        T.points[mk] = T.points[name]
+    b.add_history_nodes(list(dict.fromkeys(T.points.values())))
     # ---- part sets (seed): all tyres, parts to crash, contact parts
     T.sets["tyres"] = b.add_part_set(first_id * 1000 + 901, T.tyre_parts)
     # mechanism parts built inside one another (axle bar in the knuckles, dummy axle ends, guides)
