@@ -216,6 +216,53 @@ mechanism once), and the suspension between its stoppers (the
     assert np.abs(d[np.isin(d[:, 1], stoppers), 2]).max() == 0.0
 
 
+def test_bollard_impact_balances_momentum(tmp_path):
+    """Seed test 4.5's setup (scenarios/bollard.py: the N2A preset, 7500 kg, at 48 km/h into a rigid
+    300 mm bollard 100 mm ahead of the bumper), the first 30 ms on the coarse mesh. Momentum: the
+    vehicle's change of momentum in x (nodes and rigid bodies, from the state) equals the impulse
+    of the bollard's contact force (rcforc, slave side) plus the road's (-rwforc), within 1% of the
+    bollard impulse (independent sums: nodal momenta against the contact kernel's force record;
+    measured 0.1%, the trapezoid over 0.05 ms outputs). The bollard force starts once the gap
+    closes to the contact thickness of the bumper's 100 mm arms (3.7-7.5 ms at 13.3 mm/ms) and
+    peaks above 50 kN; energy ratio within 0.98-1.02; the bollard stays put."""
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "scenarios"))
+    import bollard
+
+    from warpcrash.io.results import read_csv
+
+    b = bollard.build(end_time=30.0)
+    b.controls.glstat_dt = 0.05
+    model = b.finalize("cpu")
+    rig = model.rigid
+    fixed = rig.con == 63
+    moving_node = (rig.node_body < 0)
+
+    def momentum_x(st):
+        v = st.v.numpy()[:, 0]
+        return float((model.mass.numpy()[moving_node] * v[moving_node]).sum() + (rig.mass[~fixed] * st.rb_vel.numpy()[~fixed, 0]).sum())
+
+    p0 = momentum_x(model.state())
+    assert p0 == pytest.approx(-7509.0 * 48.0 / 3.6, rel=2e-3)
+    res = wc.simulate(model, str(tmp_path))
+    dp = momentum_x(res.state) - p0
+    _, c = read_csv(str(tmp_path / "rcforc.csv"))
+    cid = model.contacts[-1].cid
+    side1 = c[(c[:, 1] == cid) & (c[:, 5] == 1)]
+    _, w = read_csv(str(tmp_path / "rwforc.csv"))
+    imp_bollard = np.trapezoid(side1[:, 2], side1[:, 0])
+    imp_road = -np.trapezoid(w[:, 2], w[:, 0])
+    assert imp_bollard > 500.0  # kN ms: the crash has begun
+    assert abs(dp - (imp_bollard + imp_road)) < 0.01 * imp_bollard, (dp, imp_bollard, imp_road)
+    t_first = side1[np.abs(side1[:, 2]) > 0.0, 0].min()
+    assert 3.0 < t_first < 8.0 and side1[:, 2].max() > 50.0
+    _, g = read_csv(str(tmp_path / "glstat.csv"))
+    assert g[1:, 10].min() > 0.98 and g[1:, 10].max() < 1.02
+    assert np.abs(res.state.rb_vel.numpy()[fixed]).max() == 0.0
+
+
 def test_truck_deck_round_trip(tmp_path):
     """The idle truck written as an LS-DYNA deck in the seed's file structure (Main.k including
     Vehicle_Main.k and Road_Main.k, Vehicle_Main.k including Parameters.k, the section files and

@@ -1,8 +1,8 @@
 """Rigid barriers as shell parts, for use with the penalty contacts (nodes to surface, single
 surface): the road (a ground plane), a planar wall, a cylinder (bollard) and an extruded profile
-(curb, speed bump). Every node of a barrier is fixed in all six degrees of freedom, so the
-contact treats it as infinitely heavy and stiff (SOFT = 1) and its force history is the master
-side of that contact in rcforc. The same shapes exist as analytic walls
+(curb, speed bump). A barrier is a *MAT_RIGID part held in all six degrees of freedom (CMO 1,
+CON1 7, CON2 7, as LS-DYNA models a bollard): it never moves, its elements set no time step
+limit, and its force history is the master side of that contact in rcforc. The same shapes exist as analytic walls
 (ModelBuilder.add_rigid_wall / _cylinder / _prism); a barrier part is the choice when the
 vehicle's shells and solids must hit it with their thickness and with segment contact.
 
@@ -33,13 +33,12 @@ def _add_fixed_part(b: ModelBuilder, pid: int, coords: np.ndarray, quads: np.nda
     n0, e0 = _next_ids(b)
     mid = max(list(b.materials) + [0]) + 1
     sid = max(list(b.sections) + [0]) + 1
-    b.add_material_elastic(mid, **STEEL)
+    b.add_material_rigid(mid, STEEL["ro"], STEEL["e"], STEEL["pr"], cmo=1, con1=7, con2=7)
     b.add_section_shell(sid, thickness, nip=1)
     b.add_part(pid, sid, mid, title=title)
     nids = np.arange(n0, n0 + len(coords))
     b.add_nodes(nids, coords)
     b.add_shells(np.arange(e0, e0 + len(quads)), pid, nids[quads])
-    b.add_spc(nids, True, True, True, True, True, True)
     return nids
 
 

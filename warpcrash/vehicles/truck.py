@@ -107,6 +107,7 @@ class Truck:
     axle_x: tuple = (0.0, 0.0)
     static_wheel_load: dict = field(default_factory=dict)  # wheel -> [kN] spring preload
     sets: dict = field(default_factory=dict)  # seed part sets: name -> part set id
+    node_ids: np.ndarray = None  # the vehicle's node ids
 
 
 class _Ids:
@@ -737,6 +738,7 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
     if self_contact:
         # IGNORE 1: parts joined by welds and shared edges start within each other's thickness
         b.add_contact(first_id * 1000 + 1, "single_surface", parts=T.contact_parts, friction=0.3, ignore=1)
+    T.node_ids = np.arange(first_id, ids.node)  # the vehicle's nodes (barriers added later are not)
     # deck export in the seed's include files (write_deck, warpcrash export)
     b.part_file.update({pid: SEED_FILES.get(g, "Others.k") for g, pids in T.part_groups.items() for pid in pids})
     b.deck_parameters.update({k: float(v) for k, v in p.items() if isinstance(v, (int, float))})
@@ -845,11 +847,12 @@ def preset(name: str, h: float = 150.0, **overrides) -> TruckParameters:
 
 
 def set_travel(T: Truck, velkmh: float | None = None) -> None:
-    """Seed 3.9: every node translates at TRVEL in -X (*INITIAL_VELOCITY_GENERATION), the wheels
-    also roll: omega_y = -TRVEL / R about their centres (no slip at the road)."""
+    """Seed 3.9: every node of the vehicle translates at TRVEL in -X (*INITIAL_VELOCITY_GENERATION),
+    the wheels also roll: omega_y = -TRVEL / R about their centres (no slip at the road). Nodes
+    of barriers in the same builder keep their rest."""
     v = (T.params["VELKMH"] if velkmh is None else velkmh) / 3.6  # km/h -> mm/ms
     R = 0.5 * T.params["WHODIA"]
-    T.builder.set_initial_velocity("all", (-v, 0.0, 0.0))
+    T.builder.set_initial_velocity(T.node_ids, (-v, 0.0, 0.0))
     for w in T.wheels:
         T.builder.set_initial_velocity(w["nodes"], (-v, 0.0, 0.0), omega=(0.0, -v / R, 0.0), center=w["centre"])
 
