@@ -3,7 +3,8 @@
 and the orientation.
 
 Per cycle, after the forces and the time step:
-    rigid_body_gather : per chunk of a body's nodes, F = sum f_i, T = sum (x_i - c) x f_i + m_i
+    rigid_body_gather : per chunk of a body's nodes, F = sum f_i, T = sum (x_i - c) x f_i + m_i,
+                        then rigid_body_gather_groups per group of 32 chunks
     rigid_body_update : per body, v_c^{n+1/2} = v_c + dt_avg (F + M g) / M; angular momentum
                         L^{n+1/2} = L + dt_avg T (exactly conserved without torque); orientation
                         q^{n+1} = exp(dt omega) q^n with omega from L at the mid-step attitude
@@ -24,7 +25,9 @@ wp.set_module_options({"enable_backward": False})
 class RigidBodyTable:
     """Bodies b: mass [kg], body-frame inertia about the centre and its inverse [kg mm^2],
     constraint bits (0-2 translation x y z, 3-5 rotation x y z, global axes); gather chunks
-    k: body chunk_body[k], nodes chunk_nodes[chunk_start[k] : + chunk_count[k]]."""
+    k: body chunk_body[k], nodes chunk_nodes[chunk_start[k] : + chunk_count[k]]; groups g of
+    consecutive chunks group_start[g] : + group_count[g]; body b's groups body_group_start[b] :
+    + body_group_count[b] (every serial loop is at most 32 long)."""
 
     mass: wp.array(dtype=wp.float64)
     inertia: wp.array(dtype=wp.mat33d)
@@ -36,8 +39,11 @@ class RigidBodyTable:
     chunk_start: wp.array(dtype=int)
     chunk_count: wp.array(dtype=int)
     chunk_nodes: wp.array(dtype=int)
-    body_chunk_start: wp.array(dtype=int)
-    body_chunk_count: wp.array(dtype=int)
+    group_body: wp.array(dtype=int)
+    group_start: wp.array(dtype=int)
+    group_count: wp.array(dtype=int)
+    body_group_start: wp.array(dtype=int)
+    body_group_count: wp.array(dtype=int)
 
 
 @wp.func
@@ -79,6 +85,27 @@ def rigid_body_gather(rb: RigidBodyTable, f: wp.array(dtype=wp.vec3), moment: wp
     partial_t[k] = T
 
 
+@wp.func
+def sum_partials(pf: wp.array(dtype=wp.vec3d), pt: wp.array(dtype=wp.vec3d), start: int, count: int):
+    # F, T summed over partials start .. start + count (fixed order)
+    F = wp.vec3d()
+    T = wp.vec3d()
+    for j in range(count):
+        F += pf[start + j]
+        T += pt[start + j]
+    return F, T
+
+
+@wp.kernel
+def rigid_body_gather_groups(rb: RigidBodyTable, partial_f: wp.array(dtype=wp.vec3d), partial_t: wp.array(dtype=wp.vec3d),
+                             group_f: wp.array(dtype=wp.vec3d), group_t: wp.array(dtype=wp.vec3d)):
+    """Second gather level: the chunks of one group of a body."""
+    g = wp.tid()
+    F, T = sum_partials(partial_f, partial_t, rb.group_start[g], rb.group_count[g])
+    group_f[g] = F
+    group_t[g] = T
+
+
 @wp.kernel
 def rigid_body_update(rb: RigidBodyTable, partial_f: wp.array(dtype=wp.vec3d), partial_t: wp.array(dtype=wp.vec3d),
                       extra_t: wp.array(dtype=wp.vec3d), gravity: wp.vec3, gravity_curve: int, curves: CurveTable,
@@ -93,12 +120,8 @@ def rigid_body_update(rb: RigidBodyTable, partial_f: wp.array(dtype=wp.vec3d), p
     h0 = wp.float64(dt[0])
     h1 = wp.float64(dt[1])
     ha = wp.float64(0.5) * (h0 + h1)
-    F = wp.vec3d()
-    T = extra_t[b]
-    for j in range(rb.body_chunk_count[b]):
-        k = rb.body_chunk_start[b] + j
-        F += partial_f[k]
-        T += partial_t[k]
+    F, T = sum_partials(partial_f, partial_t, rb.body_group_start[b], rb.body_group_count[b])
+    T += extra_t[b]
     g = gravity
     if gravity_curve >= 0:
         g = gravity * curve_value(curves, gravity_curve, float(time[0] - h1))

@@ -805,7 +805,7 @@ def apply_preload(T: Truck) -> dict:
     """Give each linear suspension spring the static load of its wheel as OFFSET (compression),
     from a host-side finalize of the same builder; returns the loads [kN] by wheel."""
     b = T.builder
-    loads = static_wheel_loads(T, b.finalize("cpu"))
+    loads = static_wheel_loads(T, b.finalize(None))
     for w, eid in T.suspension_preload_pending:
         k = T.params["FSPRING" if w["front"] else "RSPRING"]
         i = b._d_ids.index(eid)
@@ -828,7 +828,7 @@ PRESETS = {
 def total_mass(params: TruckParameters, h: float) -> float:
     from ..io.mass_report import mass_report
 
-    return mass_report(build_truck(params, h=h, self_contact=False).builder.finalize("cpu"))["total"]
+    return mass_report(build_truck(params, h=h, self_contact=False).builder.finalize(None))["total"]
 
 
 def preset(name: str, h: float = 150.0, **overrides) -> TruckParameters:
