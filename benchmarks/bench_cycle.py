@@ -200,11 +200,12 @@ def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex",
     )
 
 
-def captured_equals_uncaptured(device: str, n_target: int = 20000, cycles: int = 300) -> float:
-    """Max relative difference of glstat energies between a captured and an uncaptured run."""
+def captured_equals_uncaptured(device: str, n_target: int = 20000, cycles: int = 300, build=None) -> float:
+    """Max relative difference of glstat energies between a captured and an uncaptured run (a hex
+    block, or ``build``: the tube checks the contact rebuild captured with its cycles)."""
     res = []
     for graph in (True, False):
-        model = build_block(n_target, device)
+        model = (build or build_block)(n_target, device)
         solver = wc.ExplicitSolver(model)
         s = model.state()
         solver.advance(s, cycles, use_graph=graph)
@@ -228,6 +229,8 @@ def main():
     print(f"device {wp.get_device(dev).name}  copy bandwidth {bw / 1e12:.2f} TB/s  warp {wp.__version__}")
     if cuda:
         print(f"captured vs uncaptured glstat max rel diff: {captured_equals_uncaptured(dev):.2e}")
+        if "tube" in a.kinds:
+            print(f"  with contact (tube 5k): {captured_equals_uncaptured(dev, 5000, 300, build_tube):.2e}")
     print("stage columns: device us per cycle of each stage captured alone (broad = rebuild / CONTACT_REBUILD_CYCLES)")
     print(f"{'kind':>5} {'elements':>9} {'nodes':>9} {'us/cycle':>9} {'elem-cyc/s':>11} {'elem':>6} {'cont':>6} {'broad':>6} {'dt':>5} {'node':>6} {'cons':>5} {'mem MB':>7} {'floor us':>8} {'x floor':>7}")
     for kind in a.kinds.split(","):
