@@ -142,27 +142,29 @@ def time_stages(solver, s, device: str, cycles: int) -> dict:
     if solver.model.rigid_count or solver.model.joint_pair_count or solver.model.weld_count:
         stages["constraints"] = lambda st: (solver.constraint_forces(st), solver.rigid_bodies(st))
     dev = wp.get_device(device)
-    out = {}
-    for name, fn in stages.items():
-        if dev.is_cuda:
-            with wp.ScopedCapture(device=dev) as cap:
-                for _ in range(cycles):
-                    fn(s)
-            wp.capture_launch(cap.graph)  # warm
-            e0 = wp.Event(device, enable_timing=True)
-            e1 = wp.Event(device, enable_timing=True)
-            wp.record_event(e0)
-            wp.capture_launch(cap.graph)
-            wp.record_event(e1)
-            wp.synchronize_event(e1)
-            us = 1e3 * wp.get_event_elapsed_time(e0, e1) / cycles
-        else:
-            t0 = time.perf_counter()
-            for _ in range(cycles):
-                fn(s)
-            us = 1e6 * (time.perf_counter() - t0) / cycles
-        out[name] = us * scale.get(name, 1.0)
-    return out
+    return {name: time_graph(lambda fn=fn: fn(s), cycles, dev) * scale.get(name, 1.0) for name, fn in stages.items()}
+
+
+def time_graph(fn, reps: int, dev) -> float:
+    """Device us per call of ``fn``: ``reps`` calls captured as one CUDA graph, replayed once to
+    warm up and once between device events (CPU: wall clock of plain calls)."""
+    if not dev.is_cuda:
+        fn()
+        t0 = time.perf_counter()
+        for _ in range(reps):
+            fn()
+        return 1e6 * (time.perf_counter() - t0) / reps
+    with wp.ScopedCapture(device=dev) as cap:
+        for _ in range(reps):
+            fn()
+    wp.capture_launch(cap.graph)
+    e0 = wp.Event(dev, enable_timing=True)
+    e1 = wp.Event(dev, enable_timing=True)
+    wp.record_event(e0)
+    wp.capture_launch(cap.graph)
+    wp.record_event(e1)
+    wp.synchronize_event(e1)
+    return 1e3 * wp.get_event_elapsed_time(e0, e1) / reps
 
 
 def state_bytes(model, s) -> int:

@@ -61,29 +61,6 @@ def integrate_f32(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), f: wp.
     x[i] = x[i] + vn * h
 
 
-def time_graph(fn, reps: int, dev) -> float:
-    """Device us per call: ``reps`` calls captured as one graph, timed by events (CPU: wall clock)."""
-    fn()
-    if dev.is_cpu:
-        import time
-
-        t0 = time.perf_counter()
-        for _ in range(reps):
-            fn()
-        return 1e6 * (time.perf_counter() - t0) / reps
-    with wp.ScopedCapture(device=dev) as cap:
-        for _ in range(reps):
-            fn()
-    wp.capture_launch(cap.graph)
-    e0 = wp.Event(dev, enable_timing=True)
-    e1 = wp.Event(dev, enable_timing=True)
-    wp.record_event(e0)
-    wp.capture_launch(cap.graph)
-    wp.record_event(e1)
-    wp.synchronize_event(e1)
-    return 1e3 * wp.get_event_elapsed_time(e0, e1) / reps
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1_000_000)
@@ -124,10 +101,10 @@ def main():
                             m.quad_z, m.quad_w, m.mats, m.curves, xa, va, s.omega, s.dt, m.dt_offsets["shell"]],
                     outputs=[s.sh_thick, s.sh_stress, s.sh_eps_p, s.sh_hg, s.sh_ie, s.sh_hge, s.sh_failed, s.f, s.moment,
                              s.elem_dt])
-        us = time_graph(lambda: wp.launch(K, m.shell_count, device=dev, block_dim=bd, **args), 5 if dev.is_cpu else 50, dev)
+        us = bench_cycle.time_graph(lambda: wp.launch(K, m.shell_count, device=dev, block_dim=bd, **args), 5 if dev.is_cpu else 50, dev)
         print(f"{k:>12} {bd:5d} {us:8.1f}", flush=True)
     for name, K, xa, va in (("node f64", integrate_f64, s.x, s.v), ("node f32", integrate_f32, x32, v32)):
-        us = time_graph(lambda: wp.launch(K, m.node_count, inputs=[xa, va, s.f, m.mass, 1e-6], device=dev), 5 if dev.is_cpu else 50, dev)
+        us = bench_cycle.time_graph(lambda: wp.launch(K, m.node_count, inputs=[xa, va, s.f, m.mass, 1e-6], device=dev), 5 if dev.is_cpu else 50, dev)
         print(f"{name:>12} {256:5d} {us:8.1f}", flush=True)
 
 

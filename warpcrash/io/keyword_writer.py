@@ -339,6 +339,14 @@ def write_files(model, out_dir: str, part_file: dict | None = None, parameters: 
     def put(fname, lines):
         files.setdefault(fname, []).extend(lines)
 
+    def put_rows(blk, file_of):
+        # one keyword block split by row, the keyword line repeated in every file it reaches
+        per: dict[str, list[str]] = {}
+        for row in blk[1:]:
+            per.setdefault(file_of(row), []).append(row)
+        for fn, rows in per.items():
+            put(fn, [blk[0]] + rows)
+
     # node -> file: the file of the first element (by part) that uses it
     node_file: dict[int, str] = {}
     for blk in blocks:
@@ -355,23 +363,11 @@ def write_files(model, out_dir: str, part_file: dict | None = None, parameters: 
             continue
         rows = blk[1:]
         if kw == "*NODE":
-            per: dict[str, list[str]] = {}
-            for row in rows:
-                per.setdefault(node_file.get(int(row[:8]), "Others.k"), []).append(row)
-            for fn, rr in per.items():
-                put(fn, [blk[0]] + rr)
-        elif kw.startswith("*ELEMENT_") and kw != "*ELEMENT_MASS":
-            per = {}
-            for row in rows:
-                per.setdefault(part_file.get(int(row.split(",")[1]), "Others.k"), []).append(row)
-            for fn, rr in per.items():
-                put(fn, [blk[0]] + rr)
-        elif kw == "*ELEMENT_MASS":
-            per = {}
-            for row in rows:
-                per.setdefault(node_file.get(int(row.split(",")[1]), "Others.k"), []).append(row)
-            for fn, rr in per.items():
-                put(fn, [blk[0]] + rr)
+            put_rows(blk, lambda row: node_file.get(int(row[:8]), "Others.k"))
+        elif kw == "*ELEMENT_MASS":  # eid, node, mass: with its node
+            put_rows(blk, lambda row: node_file.get(int(row.split(",")[1]), "Others.k"))
+        elif kw.startswith("*ELEMENT_"):  # eid, pid, ...: with its part
+            put_rows(blk, lambda row: part_file.get(int(row.split(",")[1]), "Others.k"))
         elif kw == "*PART":
             put(part_file.get(_first_int(rows[1]), "Others.k"), blk)
         elif kw in ("*CONSTRAINED_EXTRA_NODES_SET", "*CONSTRAINED_NODAL_RIGID_BODY"):
