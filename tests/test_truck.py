@@ -144,8 +144,8 @@ def test_idle_truck_settles_with_balanced_energy(tmp_path):
     issue) and total - external work within 1% of the external (pressure + gravity) work; the
     flatbed's measurement points (seed fig. 39: lead edge, above the rear axle) sink on average
     over 0.5-1.0 s between 10 and 40 mm (seed: 20-30 mm; the issue accepts 10-40 on the coarse
-    mesh); measured 29 and 28 mm (session 5: 64-facet tyres, braced bumper). The sprung mass still pitches at ~1 Hz (the seed's dampers give
-    it 5-9% of critical), so 'at rest' is checked as a kinetic energy over 0.5-1.0 s below 10% of
+    mesh); measured 29 and 28 mm (session 5: 64-facet tyres, braced bumper). The sprung mass
+    still pitches at ~1 Hz (the seed's dampers give it 5-9% of critical), so 'at rest' is checked as a kinetic energy over 0.5-1.0 s below 10% of
     the potential energy the settling released (m g times the mean sink of the flatbed points)."""
     import os
     import sys
