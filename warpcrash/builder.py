@@ -1371,10 +1371,9 @@ class ModelBuilder:
                 class_start.append(int(sel[0]))
                 class_count.append(len(sel))
                 class_radius.append(float(seg_reach[sel].max()))
-            radius = max(class_radius)
             scale = c["slsfac"]
             out.append(ContactInterface(
-                cid=cid, kind=c["kind"], friction=c["friction"], sofscl=c["sofscl"], radius=float(radius),
+                cid=cid, kind=c["kind"], friction=c["friction"], sofscl=c["sofscl"],
                 class_start=class_start, class_count=class_count, class_radius=class_radius,
                 seg_reach=wp.array(seg_reach.astype(np.float32), dtype=float, device=d),
                 soft=c["soft"], fd=c["fd"], dc=c["dc"], vdc=c["vdc"], ignore=c.get("ignore", 0),

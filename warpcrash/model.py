@@ -72,7 +72,6 @@ class ContactInterface:
     kind: str
     friction: float  # FS, static Coulomb coefficient
     sofscl: float
-    radius: float  # broad-phase reach of the segments [mm] (largest class reach; each slave node adds its half thickness)
     slave_nodes: wp.array
     slave_half_thick: wp.array  # shell offset of each slave node [mm]
     seg_nodes: wp.array  # (n_seg, 4)
@@ -91,6 +90,12 @@ class ContactInterface:
     class_count: list = None  # segments per size class
     class_radius: list = None  # reach of each size class [mm]
     seg_reach: wp.array = None  # reach of each segment [mm] (its diagonal + thickness offsets)
+
+    @property
+    def radius(self) -> float:
+        """Broad-phase reach of the segments [mm]: the largest class reach (each slave node adds
+        its own half thickness)."""
+        return max(self.class_radius)
 
 
 @dataclass

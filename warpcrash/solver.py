@@ -54,23 +54,19 @@ class ExplicitSolver:
         self.contact_candidate_limit = CONTACT_CANDIDATES
         self._classes = []  # per interface: (grid ids, class radii, class starts) as device arrays
         for c in model.contacts:
-            nseg = c.seg_nodes.shape[0]
             ns = c.slave_nodes.shape[0]
-            starts = c.class_start or [0]
-            counts = c.class_count or [nseg]
-            radii = c.class_radius or [c.radius]
-            grids = []
-            for n_k in counts:  # one hash grid per segment size class
+            cen = wp.zeros(c.seg_nodes.shape[0], dtype=wp.vec3, device=model.device)
+            grids = []  # per segment size class: its hash grid, its centroids (a view) and its reach
+            for start, n_k, r_k in zip(c.class_start, c.class_count, c.class_radius):
                 dim = int(max(8, min(128, round(n_k ** (1.0 / 3.0) * 2))))
                 grid = wp.HashGrid(dim, dim, dim, device=model.device)
                 grid.reserve(max(n_k, 1))  # buffers allocated now: the rebuild is captured with the cycles
-                grids.append(grid)
+                grids.append((grid, cen[start:start + n_k], r_k))
             self._grids.append(grids)
-            self._classes.append((wp.array(np.array([g.id for g in grids], np.uint64), dtype=wp.uint64, device=model.device),
-                                  wp.array(np.asarray(radii, np.float32), dtype=float, device=model.device),
-                                  wp.array(np.asarray(starts, np.int32), dtype=int, device=model.device),
-                                  list(zip(starts, counts, radii))))
-            self._centroids.append(wp.zeros(nseg, dtype=wp.vec3, device=model.device))
+            self._classes.append((wp.array(np.array([g.id for g, _, _ in grids], np.uint64), dtype=wp.uint64, device=model.device),
+                                  wp.array(np.asarray(c.class_radius, np.float32), dtype=float, device=model.device),
+                                  wp.array(np.asarray(c.class_start, np.int32), dtype=int, device=model.device)))
+            self._centroids.append(cen)
             self._cands.append((wp.zeros((ns, self.contact_candidate_limit), dtype=int, device=model.device),
                                 wp.zeros(ns, dtype=int, device=model.device)))
         # per interface: slave nodes that had more candidates than CONTACT_CANDIDATES (summed over rebuilds)
@@ -137,12 +133,12 @@ class ExplicitSolver:
         """Broad phase (between blocks of cycles): hash grids over the segment centroids, then each
         slave node's candidate segments within the reach, which the cycles until the next rebuild test."""
         m = self.model
-        for k, (c, grids, cen, (cand, count), (ids, radii, starts, classes)) in enumerate(
+        for k, (c, grids, cen, (cand, count), (ids, radii, starts)) in enumerate(
                 zip(m.contacts, self._grids, self._centroids, self._cands, self._classes)):
             wp.launch(segment_centroids, c.seg_nodes.shape[0], inputs=[c.seg_nodes, s.x, wp.vec3d(*c.origin)],
                       outputs=[cen], device=m.device)
-            for grid, (start, n_k, r_k) in zip(grids, classes):
-                grid.build(cen[start:start + n_k], r_k)
+            for grid, class_centroids, r_k in grids:
+                grid.build(class_centroids, r_k)
             wp.launch(contact_candidates, c.slave_nodes.shape[0],
                       inputs=[ids, radii, starts, wp.vec3d(*c.origin), c.slave_nodes, c.slave_half_thick, c.seg_nodes, c.seg_reach, cen, s.x],
                       outputs=[cand, count, self.contact_overflow[k:k + 1]], device=m.device)
@@ -153,7 +149,7 @@ class ExplicitSolver:
         if not m.contacts:
             return
         s.fc.zero_()
-        for k, (c, (cand, count), (ids, radii, starts, _)) in enumerate(zip(m.contacts, self._cands, self._classes)):
+        for k, (c, (cand, count), (ids, radii, starts)) in enumerate(zip(m.contacts, self._cands, self._classes)):
             wp.launch(contact_nodes_to_segments, c.slave_nodes.shape[0],
                       inputs=[cand, count, ids, radii, starts, wp.vec3d(*c.origin), c.seg_reach, self._centroids[k], c.slave_nodes, c.slave_half_thick, c.seg_nodes,
                               c.seg_half_thick, c.seg_two_sided, c.seg_elem, c.seg_k, c.slave_k,
