@@ -66,6 +66,7 @@ def main():
     ap.add_argument("--n", type=int, default=1_000_000)
     ap.add_argument("--extra", default=None)
     ap.add_argument("--device", default="cuda")
+    ap.add_argument("--only", default=None, help="comma-separated variant names to time (default: all)")
     a = ap.parse_args()
     dev = wp.get_device(a.device)
     src = open(os.path.join(HERE, "..", "warpcrash", "kernels", "shell_bt.py")).read()
@@ -82,6 +83,9 @@ def main():
     }
     if a.extra:
         variants["extra"] = (open(a.extra).read(), 256, None, False)
+    if a.only:
+        keep = [k.strip() for k in a.only.split(",")]
+        variants = {k: v for k, v in variants.items() if k in keep}
     model = bench_cycle.build_plate(a.n, a.device)
     solver = wc.ExplicitSolver(model)
     s = model.state()

@@ -2,18 +2,11 @@
 mesh as in the truck) on a rigid rim that carries a quarter-vehicle mass and may move only
 vertically (*MAT_RIGID CMO 1, CON1 4, CON2 7), gravity, the rigid road as a stonewall.
 
-A 5 s CPU reproduction of the truck's open energy problem (docs/TRUCK.md): without the tyre
-damping (``damping=0``) and the default 1500 kg, total - external work grows exponentially from
-the start (session 4: 0.1, 0.5, 2.4, 30, 250 J at 0.1, 0.3, 0.6, 0.8, 0.9 s; +35 kJ by 1.5 s;
-session 5, same command: 0.16, 0.5, 1.5, 2.5, 3.1, 12 J at 0.1, 0.3, 0.6, 0.8, 0.9, 1.5 s, a
-doubling every ~0.3 s, the same with the session-4 code, so the earlier figures came from another
-setting; an in-plane frame on the diagonals' bisector instead of side 1-2 changed nothing). The same
-happens with quads (slower), with road friction 0, with a penalty contact road instead of the
-stonewall, with 1 instead of 2 points through the thickness and at a 4x smaller time step; it
-does not happen without pressure, without the road (free wheel), and is slow with the rim held
-fixed (16 J by 1.5 s) or with a 10x stiffer tyre (4 J); a total-strain (St. Venant-Kirchhoff)
-membrane instead of the hypoelastic one slowed it 5x without removing it. With the truck's tyre
-damping (beta = 16 us, 5% of critical at 1 kHz) the balance holds to 0.1 J over 1.5 s.
+Without the tyre damping (``damping=0``) the energy balance holds to 0.002 J over 1.5 s while the
+wheel bounces (tests/test_truck.py). Sessions 4-5 saw total - external work grow here (12 J by
+1.5 s) and took it for the tyre gaining energy; it was the shell's internal energy integrated on
+the end-of-step area instead of the mid-step one (docs/TRUCK.md). The damping (beta = 16 us,
+5% of critical at 1 kHz) is the rubber's hysteresis.
 Environment: WARPCRASH_WHEEL_MASS [kg].
 
 Run: ``warpcrash run scenarios/tyre_on_road.py``.

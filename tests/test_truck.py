@@ -6,6 +6,7 @@ import pytest
 import warpcrash as wc
 from warpcrash.errors import InputError
 from warpcrash.io.mass_report import mass_report
+from warpcrash.vehicles import checks
 from warpcrash.vehicles.n2a_n3d import TruckParameters
 from warpcrash.vehicles.truck import GRAVITY, build_truck, preset, total_mass
 
@@ -118,10 +119,11 @@ def test_absurd_truck_is_refused_naming_the_parameters():
 
 def test_loaded_tyre_on_the_road_keeps_its_energy(tmp_path):
     """One truck wheel (scenarios/tyre_on_road.py: the truck's triangle tyre at 850 kPa, a 1500 kg
-    rim free to move vertically, gravity, the stonewall road) for 1.5 s: with the truck's tyre
-    damping (rubber hysteresis, 5% of critical at 1 kHz) the energy balance holds (total - external
-    work within 1 J of 2.6 kJ pressure work; measured 0.1 J). Without it the same model gains
-    energy exponentially (open; the scenario's docstring lists what was ruled out)."""
+    rim free to move vertically, gravity, the stonewall road) for 1.5 s without the tyre's rubber
+    damping: total - external work stays within 0.1 J of 2.3 kJ stored (measured 0.002 J) while
+    the wheel bounces (kinetic energy 10-400 J). Sessions 4-5 saw it grow to 12 J (a tyre
+    "gaining energy"): the shell's internal energy was integrated on the end-of-step area instead of
+    the mid-step one its strain increment belongs to (tests/test_prestress_energy.py)."""
     import os
     import sys
 
@@ -130,11 +132,12 @@ def test_loaded_tyre_on_the_road_keeps_its_energy(tmp_path):
 
     from warpcrash.io.results import read_csv
 
-    model = tyre_on_road.build().finalize("cpu")
+    model = tyre_on_road.build(damping=0.0).finalize("cpu")
     wc.simulate(model, str(tmp_path))
     _, g = read_csv(str(tmp_path / "glstat.csv"))
     assert g[-1, 0] > 1499.0
-    assert np.abs(g[:, 9] - g[:, 7]).max() < 1.0 and g[-1, 7] > 2000.0
+    assert g[:, 2].max() > 100.0 and g[-1, 7] > 2000.0
+    assert np.abs(g[:, 9] - g[:, 7]).max() < 0.1
 
 
 def test_idle_truck_settles_with_balanced_energy(tmp_path):
@@ -165,13 +168,10 @@ def test_idle_truck_settles_with_balanced_energy(tmp_path):
     _, n = read_csv(str(tmp_path / "nodout.csv"))
     T = idle.truck(self_contact=False)
     window = (g[:, 0] >= 500.0)
-    sinks = []
-    for name in ("flatbed lead edge", "flatbed above rear axle"):
-        r = n[n[:, 1] == T.points[name]]
-        w = r[:, 0] >= 500.0
-        sinks.append(-(r[w, 4] - r[0, 4]).mean())
-        assert 10.0 < sinks[-1] < 40.0, (name, sinks[-1])
-    released = mass_report(model)["total"] * GRAVITY * np.mean(sinks)
+    sinks = checks.flatbed_sink(n, T.points, 500.0)
+    for name, sink in sinks.items():
+        assert 10.0 < sink < 40.0, (name, sink)
+    released = mass_report(model)["total"] * GRAVITY * np.mean(list(sinks.values()))
     assert g[window, 2].mean() < 0.1 * released
 
 
@@ -202,14 +202,10 @@ mechanism once), and the suspension between its stoppers (the
     _, n = read_csv(str(tmp_path / "nodout.csv"))
     T = linear_track.idle.truck(dict(VELKMH=100.0), self_contact=False)
     v0 = 100.0 / 3.6  # mm/ms
-    for name in ("cab", "flatbed lead edge", "flatbed above rear axle", "flatbed rear end", "frame front left",
-                 "front axle", "rear axle", "front bumper"):
-        r = n[n[:, 1] == T.points[name]]
-        travel = r[0, 2] - r[-1, 2]
-        assert abs(travel - v0 * 1500.0) < 0.02 * v0 * 1500.0, (name, travel)
-        assert np.abs(r[:, 3] - r[0, 3]).max() < 100.0, (name, np.abs(r[:, 3] - r[0, 3]).max())
-        late = r[:, 0] >= 1450.0
-        assert -r[late, 5].mean() > 0.97 * v0, (name, r[late, 5].mean())
+    for name, fig in checks.track_figures(n, T.points, 1450.0).items():
+        assert abs(fig["travel"] - v0 * 1500.0) < 0.02 * v0 * 1500.0, (name, fig)
+        assert fig["drift"] < 100.0, (name, fig)
+        assert fig["speed"] > 0.97 * v0, (name, fig)
     _, d = read_csv(str(tmp_path / "deforc.csv"))
     stoppers = [e for sus in T.suspensions.values() for k, e in sus.items() if k in "CD"]
     assert len(stoppers) == 8

@@ -3,10 +3,12 @@
 References: Belytschko, Lin & Tsay (1984) CMAME 42; LS-DYNA Theory Manual, shell ELFORM 2.
 Corotational frame from the current geometry (e3 from the diagonals, e1 along side 1-2), stresses
 kept in that frame (objective). Warping correction: nodal velocities are projected from the
-nodes to the element's mean plane (offsets z_a along e3, v_plane = v - z_a e3 x omega), which
-keeps rigid rotations of warped elements strain-free; the forces go back as force plus moment
-z_a e3 x f, so the correction is power-consistent. Triangles are degenerate quads (n3 = n4)
-without hourglass control.
+nodes to the element's mean plane (offsets z_a along e3) with the element's own tilt rate
+(omega_x = dvz/dy, omega_y = -dvz/dx from the one-point gradients), which keeps rigid rotations
+of warped elements strain-free; its transpose returns the in-plane forces' offsets as z forces,
+so the correction is power-consistent and does not touch the rotational DOFs (carried by the
+nodal rotations it coupled a tensioned plate's w mode to them: tests/test_prestress_energy.py).
+Triangles are degenerate quads (n3 = n4) without hourglass control.
 """
 import warp as wp
 
@@ -30,31 +32,35 @@ def plane_stress_update(
     eps_p: float,
     curves: CurveTable,
 ):
-    # sigma_zz = 0: iterate the thickness strain increment (elastic guess -nu/(1-nu) (de_xx + de_yy),
-    # then secant steps) around the 3D stress update; returns (sigma, eps_p, failed, de_zz)
+    # sigma_zz = 0: secant iteration on the thickness strain increment (elastic guess
+    # -nu/(1-nu) (de_xx + de_yy), first slope the 3D modulus k33) around the 3D stress update, at
+    # most 7 evaluations; returns (sigma, eps_p, failed, de_zz). One call site in a loop with a
+    # run-time bound: a constant bound would be unrolled into 7 inlined copies of the update.
     E = mats.params[m, P_E]
     nu = mats.params[m, P_NU]
-    dz = -nu / (1.0 - nu) * (de[0] + de[1])
-    d = vec6(de[0], de[1], dz, de[3], de[4], de[5])
-    s, ep, fl = elastoplastic_stress_update(law, m, mats, s_old, d, eps_p, curves)
-    dz_prev = dz
-    szz_prev = s[2]
     k33 = E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu))
-    dz = dz - s[2] / k33
-    for _it in range(6):
-        if wp.abs(szz_prev) <= 1.0e-6 * (wp.abs(s[0]) + wp.abs(s[1]) + wp.abs(s[3]) + 1.0e-12):
-            break
-        ddz = dz - dz_prev
-        if ddz == 0.0:
-            break
-        d = vec6(de[0], de[1], dz, de[3], de[4], de[5])
-        s, ep, fl = elastoplastic_stress_update(law, m, mats, s_old, d, eps_p, curves)
-        slope = (s[2] - szz_prev) / ddz
-        if not (wp.abs(slope) >= 1.0e-3 * k33):  # also catches NaN
-            slope = k33
+    dz = -nu / (1.0 - nu) * (de[0] + de[1])
+    dz_prev = dz
+    szz_prev = float(0.0)
+    slope = k33
+    s = vec6()
+    ep = eps_p
+    fl = int(0)
+    n_eval = int(7)
+    for it in range(n_eval):
+        s, ep, fl = elastoplastic_stress_update(law, m, mats, s_old, vec6(de[0], de[1], dz, de[3], de[4], de[5]), eps_p, curves)
+        if it > 0:
+            slope = (s[2] - szz_prev) / (dz - dz_prev)
+            if not (wp.abs(slope) >= 1.0e-3 * k33):  # also catches NaN
+                slope = k33
         dz_prev = dz
         szz_prev = s[2]
-        dz = dz - s[2] / slope
+        if wp.abs(s[2]) <= 1.0e-6 * (wp.abs(s[0]) + wp.abs(s[1]) + wp.abs(s[3]) + 1.0e-12):
+            break
+        dz_next = dz - s[2] / slope
+        if dz_next == dz:
+            break
+        dz = dz_next
     return vec6(s[0], s[1], 0.0, s[3], s[4], s[5]), ep, fl, dz_prev
 
 
@@ -184,9 +190,13 @@ def shell_bt_forces(
     VZ = local_components(em3, u0, u1, u2, u3)
     WX = local_components(em1, w0, w1, w2, w3)
     WY = local_components(em2, w0, w1, w2, w3)
+    # warping: the element's own tilt rates (omega_x = dvz/dy, omega_y = -dvz/dx) carry the nodes'
+    # offsets, not the nodal rotations (those coupled the membrane force to the rotational DOFs)
+    wxe = wp.dot(B2m, VZ)
+    wye = -wp.dot(B1m, VZ)
     for a in range(4):
-        VX[a] = VX[a] - Zm[a] * WY[a]
-        VY[a] = VY[a] + Zm[a] * WX[a]
+        VX[a] = VX[a] - Zm[a] * wye
+        VY[a] = VY[a] + Zm[a] * wxe
     if h <= 0.0:
         VX = vec4()
         VY = vec4()
@@ -284,12 +294,20 @@ def shell_bt_forces(
             Hq[j] = Qh[j]
 
     # nodal forces / moments from the power A (N:d + M:kappa + Q:gamma), back to the nodes
+    FX = vec4()
+    FY = vec4()
     for a in range(4):
-        fx = A * (B1[a] * Nxx + B2[a] * Nxy) + Qh[0] * gam[a]
-        fy = A * (B2[a] * Nyy + B1[a] * Nxy) + Qh[1] * gam[a]
-        fz = A * (B1[a] * Qx + B2[a] * Qy) + Qh[2] * gam[a]
-        mx = A * (-B2[a] * Myy - B1[a] * Mxy - Nc[a] * Qy) + Qh[3] * gam[a] + Z[a] * fy
-        my = A * (B1[a] * Mxx + B2[a] * Mxy + Nc[a] * Qx) + Qh[4] * gam[a] - Z[a] * fx
+        FX[a] = A * (B1[a] * Nxx + B2[a] * Nxy) + Qh[0] * gam[a]
+        FY[a] = A * (B2[a] * Nyy + B1[a] * Nxy) + Qh[1] * gam[a]
+    # the warping projection's transpose: z forces B1 sum(Z fx) + B2 sum(Z fy)
+    szx = wp.dot(Z, FX)
+    szy = wp.dot(Z, FY)
+    for a in range(4):
+        fx = FX[a]
+        fy = FY[a]
+        fz = A * (B1[a] * Qx + B2[a] * Qy) + Qh[2] * gam[a] + B1[a] * szx + B2[a] * szy
+        mx = A * (-B2[a] * Myy - B1[a] * Mxy - Nc[a] * Qy) + Qh[3] * gam[a]
+        my = A * (B1[a] * Mxx + B2[a] * Mxy + Nc[a] * Qx) + Qh[4] * gam[a]
         fg = -(fx * e1 + fy * e2 + fz * e3)
         mg = -(mx * e1 + my * e2)
         n = sh_nodes[e, a]
@@ -297,7 +315,8 @@ def shell_bt_forces(
         wp.atomic_add(moment, n, mg)
 
     sh_hg[e] = Hq
-    sh_ie[e] = sh_ie[e] + wp.float64(A * dE)
+    # on the mid-step area of de (A^n overcounts a prestressed membrane by sigma:de dA/2 each cycle)
+    sh_ie[e] = sh_ie[e] + wp.float64(Am * dE)
     sh_hge[e] = sh_hge[e] + wp.float64(dHG)
     if part_thick_update[part] != 0:
         sh_thick[e] = t * (1.0 + dzz)

@@ -256,9 +256,10 @@ def hex_internal_forces(
         s_force = s_force + cd * vec6(D[0, 0], D[1, 1], D[2, 2], D[0, 1], D[1, 2], D[2, 0])
 
     # internal energy increment, trapezoidal like the leapfrog kinetic energy:
-    # V (sigma_old + sigma_new)/2 : de + V (visc_old + visc_new)/2 : de
+    # V^{n-1/2} (sigma_old + sigma_new)/2 : de + V^{n-1/2} (visc_old + visc_new)/2 : de, on the
+    # mid-step volume of de (V^n there overcounts a prestressed element by sigma:de dV/2 each cycle)
     dvisc = s_force - s_new
-    dIE = V * 0.5 * (voigt_double_dot(s_old + s_new, de) + voigt_double_dot(visc_stress[e] + dvisc, de))
+    dIE = Vm * 0.5 * (voigt_double_dot(s_old + s_new, de) + voigt_double_dot(visc_stress[e] + dvisc, de))
     visc_stress[e] = dvisc
 
     # hourglass: gamma_a = Gamma_a - (Gamma . x_i) B_ai; rates qd_i = sum_a v_ai gamma_a

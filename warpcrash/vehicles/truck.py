@@ -63,7 +63,7 @@ RIM_RATIO = 571.5 / 1043.5  # rim / outer diameter of the default tyre type, kep
 TYRE_PRESSURE = 8.5e-4  # 850 kPa [GPa]
 # Rubber hysteresis as Rayleigh stiffness damping (*DAMPING_PART_STIFFNESS) of the tyres: a loss
 # factor eta ~ 0.1 (damping ratio eta / 2 = 5%) at 1 kHz, the tyres' membrane modes; beta = eta /
-# omega. Without it a loaded tyre on the road gains energy (scenarios/tyre_on_road.py, open issue).
+# omega (scenarios/tyre_on_road.py runs one wheel with and without it).
 TYRE_DAMPING_BETA = 0.1 / (2.0 * math.pi * 1.0)  # [ms]
 PRESSURE_RAMP = 20.0  # [ms] (hoop period of the tyre ~6 ms)
 GUIDE_MASS = 100.0  # spring hangers and the sprung half of the leaf packs, per axle [kg]
