@@ -294,3 +294,33 @@ def test_truck_deck_round_trip(tmp_path):
         assert getattr(m1, attr) == getattr(m2, attr), attr
     assert len(m2.contacts) == 1 and m2.contacts[0].ignore == 1
     assert m2.part_stiffness_damping.numpy().max() == pytest.approx(m1.part_stiffness_damping.numpy().max())
+
+
+def test_seed_figures_from_result_files(tmp_path, capsys):
+    """warpcrash.vehicles.checks (the figures the GPU runs are reported by) on hand-made result
+    files: two points moving at 27 mm/ms with a 30 mm sway, the flatbed points sinking 20 and
+    25 mm; travel, drift, speed loss and sink as computed by hand."""
+    T = build_truck(dict(VELKMH=100.0), h=H, self_contact=False)
+    t = np.linspace(0.0, 100.0, 21)
+    rows = []
+    for name in checks.TRACK_POINTS:
+        nid = T.points[name]
+        sink = {"flatbed lead edge": 20.0, "flatbed above rear axle": 25.0}.get(name, 0.0)
+        for tk in t:
+            z = 1000.0 - sink * min(tk / 50.0, 1.0)
+            rows.append([tk, nid, 5000.0 - 27.0 * tk, 30.0 * np.sin(np.pi * tk / 100.0), z, -27.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    rows.sort(key=lambda r: r[0])
+    head = "time,node,x,y,z,vx,vy,vz,ax,ay,az\n"
+    (tmp_path / "nodout.csv").write_text(head + "".join(",".join(f"{c:.9g}" for c in r) + "\n" for r in rows))
+    g = "\n".join(f"{tk},1e-3,0,0,0,0,0,0,0,0,{1.0 - 1e-4 * tk / 100.0},0,0" for tk in t)
+    (tmp_path / "glstat.csv").write_text("time,dt,kinetic,internal,hourglass,damping,sliding,external_work,eroded,total,"
+                                         "energy_ratio,added_mass,cycle\n" + g + "\n")
+    from warpcrash.io.results import read_csv
+    _, n = read_csv(str(tmp_path / "nodout.csv"))
+    fig = checks.track_figures(n, T.points, 90.0)["cab"]
+    assert fig["travel"] == pytest.approx(2700.0) and fig["drift"] == pytest.approx(30.0) and fig["speed"] == pytest.approx(27.0)
+    sinks = checks.flatbed_sink(n, T.points, 50.0)
+    assert sinks == pytest.approx({"flatbed lead edge": 20.0, "flatbed above rear axle": 25.0})
+    checks._main(["linear_track", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert "energy ratio 0.99990 .. 0.99999" in out and "cab: travel 2.700 m" in out and "speed loss 2.80%" in out

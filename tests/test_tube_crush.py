@@ -15,9 +15,10 @@ def test_square_tube_crush_force_and_folds(device):
     250 kg platen (moving rigid wall) at 10 m/s, single surface contact mu 0.2:
     - the mean force over the stroke past the initial buckling peak (from 10 mm) lies between
       0.9 x Wierzbicki-Abramowicz (9.56 sigma0 t^5/3 b^1/3 = 20.8 kN) and 1.1 x Abramowicz-Jones
-      (13.06 ... = 28.4 kN), the issue's band (measured 23.7 kN = 0.83 AJ = 1.14 WA; beyond one
-      fold length 2H = 31 mm, the progressive folds alone: 27.7 kN = 0.98 AJ; contact thickness
-      min(t, 0.4 x 2.5 mm) = 1.0 mm, LS-DYNA's default; with the full 1.5 mm: 23.4 and 27.2 kN);
+      (13.06 ... = 28.4 kN), the issue's band (measured 24.6 kN = 0.87 AJ = 1.18 WA; beyond one
+      fold length 2H = 31 mm, the progressive folds alone: 28.6 kN = 1.01 AJ; session 5, with the
+      warping projection on the nodal rotations: 23.7 and 27.7 kN; contact thickness
+      min(t, 0.4 x 2.5 mm) = 1.0 mm, LS-DYNA's default; with the full 1.5 mm: 23.4 and 27.2 kN then);
     - folds form progressively: at least 2 force peaks over 60 mm;
     - no mesh edge passes through a wall of the tube at the end (geometric check);
     - energy: the platen's loss equals the tube's internal + hourglass + sliding energy (ratio 1 within 1%).

@@ -4,7 +4,8 @@ One integration station at mid-length (reduced integration, no shear locking); t
 integrated at points (y, z, w) built on the host per section shape (rectangle, box, solid circle,
 tube). Axial stress and the transverse shear stresses at each point follow a J2 return with the
 beam's E and G; torsion is elastic, T = G J theta'. The section frame (e1 along the axis, e2 from
-the orientation vector or third node) is carried by the mean nodal rotation each cycle.
+the orientation vector or third node) is carried by the mean nodal rotation each cycle. Strain
+rates are taken on the mid-step geometry x^{n-1/2} = x^n - dt/2 v, forces on the frame at x^n.
 Reference: LS-DYNA Theory Manual, Hughes-Liu and Belytschko-Schwer beams.
 """
 import warp as wp
@@ -132,13 +133,19 @@ def beam_forces(
         dv = wp.vec3()
         dw = wp.vec3()
         wbar = wp.vec3()
-    # generalized strain rates
-    eps0 = wp.dot(dv, e1) / L
-    kap_y = wp.dot(dw, e2) / L
-    kap_z = wp.dot(dw, e3) / L
-    twist = wp.dot(dw, e1) / L
-    g_xy = wp.dot(dv, e2) / L - wp.dot(wbar, e3)
-    g_xz = wp.dot(dv, e3) / L + wp.dot(wbar, e2)
+    # generalized strain rates on the mid-step geometry x^{n-1/2} = x^n - dt/2 v (the increment's
+    # own configuration, as the shells and solids)
+    dm = d - (0.5 * h) * dv
+    Lm = wp.length(dm)
+    e1m = dm / Lm
+    e2m = wp.normalize(e2r - wp.dot(e2r, e1m) * e1m)
+    e3m = wp.cross(e1m, e2m)
+    eps0 = wp.dot(dv, e1m) / Lm
+    kap_y = wp.dot(dw, e2m) / Lm
+    kap_z = wp.dot(dw, e3m) / Lm
+    twist = wp.dot(dw, e1m) / Lm
+    g_xy = wp.dot(dv, e2m) / Lm - wp.dot(wbar, e3m)
+    g_xz = wp.dot(dv, e3m) / Lm + wp.dot(wbar, e2m)
     kappa = part_shear_factor[part]
 
     s0 = part_sp_start[part]
@@ -183,7 +190,7 @@ def beam_forces(
     wp.atomic_sub(f, n2, f2)
     wp.atomic_add(moment, n1, mb - ms)
     wp.atomic_sub(moment, n2, mb + ms)
-    bm_ie[e] = bm_ie[e] + wp.float64(L * dE)
+    bm_ie[e] = bm_ie[e] + wp.float64(Lm * dE)
     if failed != 0:
         bm_failed[e] = 1
     # axial wave: dt = L / sqrt(E / rho) (rotational inertia is scaled on the host not to govern)
