@@ -147,7 +147,7 @@ def test_idle_truck_settles_with_balanced_energy(tmp_path):
     issue) and total - external work within 1% of the external (pressure + gravity) work; the
     flatbed's measurement points (seed fig. 39: lead edge, above the rear axle) sink on average
     over 0.5-1.0 s between 10 and 40 mm (seed: 20-30 mm; the issue accepts 10-40 on the coarse
-    mesh); measured 29 and 28 mm (session 5: 64-facet tyres, braced bumper). The sprung mass
+    mesh); measured 28.8 and 27.8 mm (session 6; session 5: 28.9 and 27.7). The sprung mass
     still pitches at ~1 Hz (the seed's dampers give it 5-9% of critical), so 'at rest' is checked as a kinetic energy over 0.5-1.0 s below 10% of
     the potential energy the settling released (m g times the mean sink of the flatbed points)."""
     import os
@@ -182,8 +182,9 @@ def test_linear_track_keeps_straight_speed_and_stoppers(tmp_path):
     frame, cab and axle measurement point's y displacement), speed loss under 3% (the points' mean
     x velocity over the last 50 ms against 100 km/h; the front bumper's point too: it was a sideways
 mechanism once), and the suspension between its stoppers (the
-    stopper elements C and D carry no force: exactly 0 inside their gaps). Measured: 41.55 m,
-    drift 23 (rear end) to 49 mm (cab, bumper), speed loss 0.4%, energy ratio 0.99998-1. Takes ~7 min on one CPU thread (the suite spreads over
+    stopper elements C and D carry no force: exactly 0 inside their gaps). Measured (session 6):
+    41.55 m, drift 16 (rear end) to 41 mm (cab, bumper), speed loss 0.35-0.45%, energy ratio
+    0.99998-1 (session 5: drift 23-49 mm). Takes ~7 min on one CPU thread (the suite spreads over
     the cores with pytest-xdist)."""
     import os
     import sys
