@@ -209,8 +209,8 @@ mechanism once), and the suspension between its stoppers (the
         assert fig["speed"] > 0.97 * v0, (name, fig)
     _, d = read_csv(str(tmp_path / "deforc.csv"))
     stoppers = [e for sus in T.suspensions.values() for k, e in sus.items() if k in "CD"]
-    assert len(stoppers) == 8
-    assert np.abs(d[np.isin(d[:, 1], stoppers), 2]).max() == 0.0
+    assert len(stoppers) == 8 and np.isin(d[:, 1], stoppers).any()
+    assert checks.stopper_force_max(d, T.suspensions) == 0.0
 
 
 def test_bollard_impact_balances_momentum(tmp_path):
@@ -299,8 +299,9 @@ def test_truck_deck_round_trip(tmp_path):
 
 def test_seed_figures_from_result_files(tmp_path, capsys):
     """warpcrash.vehicles.checks (the figures the GPU runs are reported by) on hand-made result
-    files: two points moving at 27 mm/ms with a 30 mm sway, the flatbed points sinking 20 and
-    25 mm; travel, drift, speed loss and sink as computed by hand."""
+    files: the track points moving at 27 mm/ms with a 30 mm sway, the flatbed points sinking 20 and
+    25 mm, one stopper touched (1.5 kN; a spring's 0.25 kN does not count); travel, drift,
+    speed loss, sink and stopper force as computed by hand."""
     T = build_truck(dict(VELKMH=100.0), h=H, self_contact=False)
     t = np.linspace(0.0, 100.0, 21)
     rows = []
@@ -322,6 +323,10 @@ def test_seed_figures_from_result_files(tmp_path, capsys):
     assert fig["travel"] == pytest.approx(2700.0) and fig["drift"] == pytest.approx(30.0) and fig["speed"] == pytest.approx(27.0)
     sinks = checks.flatbed_sink(n, T.points, 50.0)
     assert sinks == pytest.approx({"flatbed lead edge": 20.0, "flatbed above rear axle": 25.0})
+    stop = T.suspensions[next(iter(T.suspensions))]["C"]
+    (tmp_path / "deforc.csv").write_text("time,element_id,force\n0,%d,0\n50,%d,-1.5\n100,%d,0.25\n"
+                                         % (stop, stop, T.suspensions[next(iter(T.suspensions))]["A"]))
     checks._main(["linear_track", str(tmp_path)])
     out = capsys.readouterr().out
+    assert "largest suspension stopper force 1.5 kN" in out
     assert "energy ratio 0.99990 .. 0.99999" in out and "cab: travel 2.700 m" in out and "speed loss 2.80%" in out

@@ -1,5 +1,5 @@
 """The seed's acceptance figures of the truck's idle and linear-track tests (seed 4.1, 4.2),
-computed from a run's result files (glstat.csv, nodout.csv) and the truck's measurement points
+computed from a run's result files (glstat.csv, nodout.csv, deforc.csv) and the truck's measurement points
 (``Truck.points``: name -> node id). Used by tests/test_truck.py and for GPU runs:
 
     python -m warpcrash.vehicles.checks idle OUT_DIR [--h 20]
@@ -54,6 +54,14 @@ def track_figures(nodout: np.ndarray, points: dict, late_from: float, names=TRAC
     return out
 
 
+def stopper_force_max(deforc: np.ndarray, suspensions: dict) -> float:
+    """Largest |force| [kN] in the suspensions' stopper elements (C upper, D lower; deforc.csv
+    columns time, element id, force): 0 while every wheel stays between its stoppers."""
+    ids = [e for sus in suspensions.values() for k, e in sus.items() if k in "CD"]
+    sel = np.isin(deforc[:, 1], ids)
+    return float(np.abs(deforc[sel, 2]).max()) if sel.any() else 0.0
+
+
 def _main(argv=None) -> None:
     ap = argparse.ArgumentParser(prog="python -m warpcrash.vehicles.checks")
     ap.add_argument("test", choices=("idle", "linear_track"))
@@ -79,6 +87,10 @@ def _main(argv=None) -> None:
         for name, f in track_figures(n, T.points, t_end - 50.0).items():
             print(f"{name}: travel {f['travel'] / 1000.0:.3f} m ({f['travel'] / (v0 * t_end) - 1.0:+.2%}), "
                   f"drift {f['drift']:.1f} mm, speed loss {1.0 - f['speed'] / v0:.2%}")
+        path = os.path.join(a.out, "deforc.csv")
+        if os.path.exists(path):
+            _, d = read_csv(path)
+            print(f"largest suspension stopper force {stopper_force_max(d, T.suspensions):.3g} kN (0: between the stoppers)")
 
 
 if __name__ == "__main__":
