@@ -65,7 +65,7 @@ def stopper_force_max(deforc: np.ndarray, suspensions: dict) -> float:
 def _main(argv=None) -> None:
     ap = argparse.ArgumentParser(prog="python -m warpcrash.vehicles.checks")
     ap.add_argument("test", choices=("idle", "linear_track"))
-    ap.add_argument("out", help="the run's output folder (glstat.csv, nodout.csv)")
+    ap.add_argument("out", help="the run's output folder (glstat.csv, nodout.csv; deforc.csv if there)")
     ap.add_argument("--h", type=float, default=150.0, help="the run's element size [mm]")
     a = ap.parse_args(argv)
     from .truck import build_truck
