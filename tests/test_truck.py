@@ -163,7 +163,8 @@ def test_idle_truck_settles_with_balanced_energy(tmp_path):
     wc.simulate(model, str(tmp_path))
     _, g = read_csv(str(tmp_path / "glstat.csv"))
     assert g[-1, 0] > 999.0
-    assert g[1:, 10].min() > 0.98 and g[1:, 10].max() < 1.02
+    lo, hi = checks.energy_ratio_range(g)
+    assert lo > 0.98 and hi < 1.02, (lo, hi)
     assert abs(g[-1, 9] - g[-1, 7]) < 0.01 * g[-1, 7]
     _, n = read_csv(str(tmp_path / "nodout.csv"))
     T = idle.truck(self_contact=False)
@@ -199,7 +200,8 @@ mechanism once), and the suspension between its stoppers (the
     wc.simulate(model, str(tmp_path))
     _, g = read_csv(str(tmp_path / "glstat.csv"))
     assert g[-1, 0] > 1499.0
-    assert g[1:, 10].min() > 0.98 and g[1:, 10].max() < 1.02
+    lo, hi = checks.energy_ratio_range(g)
+    assert lo > 0.98 and hi < 1.02, (lo, hi)
     _, n = read_csv(str(tmp_path / "nodout.csv"))
     T = linear_track.idle.truck(dict(VELKMH=100.0), self_contact=False)
     v0 = 100.0 / 3.6  # mm/ms
@@ -256,7 +258,8 @@ def test_bollard_impact_balances_momentum(tmp_path):
     t_first = side1[np.abs(side1[:, 2]) > 0.0, 0].min()
     assert 3.0 < t_first < 8.0 and side1[:, 2].max() > 50.0
     _, g = read_csv(str(tmp_path / "glstat.csv"))
-    assert g[1:, 10].min() > 0.98 and g[1:, 10].max() < 1.02
+    lo, hi = checks.energy_ratio_range(g)
+    assert lo > 0.98 and hi < 1.02, (lo, hi)
     assert np.abs(res.state.rb_vel.numpy()[fixed]).max() == 0.0
 
 

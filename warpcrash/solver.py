@@ -237,12 +237,13 @@ class ExplicitSolver:
 
     # ------------------------------------------------------------------ many cycles
     def advance(self, s: State, cycles: int, use_graph: bool | None = None) -> None:
-        """Run ``cycles`` cycles with no host synchronisation; on CUDA as captured graphs (one per
-        State and block size, replayed). With contact the unit is a chunk: the broad-phase rebuild
+        """Run ``cycles`` cycles with no host synchronisation, as captured graphs (one per State and
+        block size, replayed): CUDA graphs on a GPU; on the CPU Warp records the launches and replays
+        them in C++, the same results without the per-launch Python cost (~25% of a truck cycle). With contact the unit is a chunk: the broad-phase rebuild
         followed by up to CONTACT_REBUILD_CYCLES cycles, the rebuild captured with its cycles."""
         dev = wp.get_device(self.model.device)
         if use_graph is None:
-            use_graph = dev.is_cuda
+            use_graph = True  # CUDA graphs on a GPU; Warp records and replays the launches in C++ on the CPU
         chunk = CONTACT_REBUILD_CYCLES if self.model.contacts else 1
         full, rest = divmod(cycles, chunk)
         block = 64 // chunk if self.model.contacts else 64  # chunks per graph, halved down to what is left
