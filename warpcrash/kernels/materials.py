@@ -134,6 +134,55 @@ def plasticity_radial_return(
 
 
 @wp.func
+def plane_stress_radial_return(
+    sig_trial: vec6,
+    eps_p: float,
+    E: float,
+    nu: float,
+    sigy: float,
+    etan: float,
+    curve: int,
+    curves: CurveTable,
+):
+    # J2 return under sigma_zz = 0 (Simo & Taylor 1985; Simo & Hughes sec. 3.4): with u = (sxx + syy)
+    # / sqrt2, w = (sxx - syy) / sqrt2 and the shears the backward-Euler flow d eps_p = lam s
+    # decouples, u = u_tr / (1 + lam E / (3 (1 - nu))), (w, tau) = (w, tau)_tr / (1 + 2 G lam); Newton
+    # on q(lam) - sigma_y(eps_p + 2/3 q lam) = 0. Returns (sigma, eps_p, lam); lam = 0 if elastic.
+    G = shear_modulus(E, nu)
+    su = sig_trial[0] + sig_trial[1]
+    sw = sig_trial[0] - sig_trial[1]
+    u2 = 0.5 * su * su
+    w2 = 0.5 * sw * sw + 2.0 * (sig_trial[3] * sig_trial[3] + sig_trial[4] * sig_trial[4] + sig_trial[5] * sig_trial[5])
+    q = wp.sqrt(wp.max(0.5 * u2 + 1.5 * w2, 0.0))
+    sy = yield_stress(eps_p, sigy, E, etan, curve, curves)
+    if q <= sy or q <= 0.0:
+        return sig_trial, eps_p, float(0.0)
+    ca = E / (3.0 * (1.0 - nu))
+    cb = 2.0 * G
+    lam = float(0.0)
+    a = float(1.0)
+    b = float(1.0)
+    for _it in range(20):
+        a = 1.0 + ca * lam
+        b = 1.0 + cb * lam
+        q = wp.sqrt(0.5 * u2 / (a * a) + 1.5 * w2 / (b * b))
+        dq = -(ca * u2 / (a * a * a) + 3.0 * cb * w2 / (b * b * b)) / (2.0 * q)
+        dp = 2.0 / 3.0 * q * lam
+        r = q - yield_stress(eps_p + dp, sigy, E, etan, curve, curves)
+        if wp.abs(r) <= 1.0e-6 * sy:
+            break
+        dr = dq - hardening_modulus(eps_p + dp, E, etan, curve, curves) * 2.0 / 3.0 * (q + lam * dq)
+        lam = wp.max(lam - r / wp.min(dr, -1.0e-6 * cb), 0.0)
+    a = 1.0 + ca * lam
+    b = 1.0 + cb * lam
+    q = wp.sqrt(0.5 * u2 / (a * a) + 1.5 * w2 / (b * b))
+    hs = 0.5 * su / a
+    hd = 0.5 * sw / b
+    sig = vec6(hs + hd, hs - hd, 0.0, sig_trial[3] / b, sig_trial[4] / b, sig_trial[5] / b)
+    return sig, eps_p + 2.0 / 3.0 * q * lam, lam
+
+
+@wp.func
 def crushable_foam_return(
     sig_trial: vec6,
     vol_strain: float,

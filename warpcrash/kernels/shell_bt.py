@@ -13,13 +13,33 @@ Triangles are degenerate quads (n3 = n4) without hourglass control.
 import warp as wp
 
 from .common import BIG_DT, CurveTable, vec6, voigt_double_dot
-from .materials import LAW_RIGID, P_E, P_NU, P_RHO, MaterialTable, elastoplastic_stress_update, shear_modulus
+from .materials import (
+    LAW_PIECEWISE_LINEAR_PLASTICITY,
+    LAW_RIGID,
+    P_E,
+    P_ETAN,
+    P_FAIL,
+    P_NU,
+    P_RHO,
+    P_SIGY,
+    MaterialTable,
+    plane_stress_radial_return,
+    shear_modulus,
+)
 
 wp.set_module_options({"enable_backward": False})
 
 vec4 = wp.vec4
 vec5 = wp.types.vector(5, wp.float32)
 """Shell hourglass generalized forces: membrane x, membrane y, w, bending x, bending y."""
+
+
+@wp.func
+def elastic_plane_stress(de: vec6, E: float, nu: float):
+    # plane-stress elastic stress of a strain (tensor shear components, zz left out)
+    eb = E / (1.0 - nu * nu)
+    g2 = 2.0 * shear_modulus(E, nu)
+    return vec6(eb * (de[0] + nu * de[1]), eb * (de[1] + nu * de[0]), 0.0, g2 * de[3], g2 * de[4], g2 * de[5])
 
 
 @wp.func
@@ -32,36 +52,25 @@ def plane_stress_update(
     eps_p: float,
     curves: CurveTable,
 ):
-    # sigma_zz = 0: secant iteration on the thickness strain increment (elastic guess
-    # -nu/(1-nu) (de_xx + de_yy), first slope the 3D modulus k33) around the 3D stress update, at
-    # most 7 evaluations; returns (sigma, eps_p, failed, de_zz). One call site in a loop with a
-    # run-time bound: a constant bound would be unrolled into 7 inlined copies of the update.
+    # sigma_zz = 0 update of one stress point: plane-stress elastic trial, then the plane-stress
+    # J2 return (MAT_024); returns (sigma, eps_p, failed, de_zz) with the thickness strain
+    # increment de_zz = -nu/E d(sxx + syy) (elastic) - lam (sxx + syy) / 3 (plastic, lam s = d eps_p)
     E = mats.params[m, P_E]
     nu = mats.params[m, P_NU]
-    k33 = E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu))
-    dz = -nu / (1.0 - nu) * (de[0] + de[1])
-    dz_prev = dz
-    szz_prev = float(0.0)
-    slope = k33
-    s = vec6()
+    sig = s_old + elastic_plane_stress(de, E, nu)
+    lam = float(0.0)
     ep = eps_p
     fl = int(0)
-    n_eval = int(7)
-    for it in range(n_eval):
-        s, ep, fl = elastoplastic_stress_update(law, m, mats, s_old, vec6(de[0], de[1], dz, de[3], de[4], de[5]), eps_p, curves)
-        if it > 0:
-            slope = (s[2] - szz_prev) / (dz - dz_prev)
-            if not (wp.abs(slope) >= 1.0e-3 * k33):  # also catches NaN
-                slope = k33
-        dz_prev = dz
-        szz_prev = s[2]
-        if wp.abs(s[2]) <= 1.0e-6 * (wp.abs(s[0]) + wp.abs(s[1]) + wp.abs(s[3]) + 1.0e-12):
-            break
-        dz_next = dz - s[2] / slope
-        if dz_next == dz:
-            break
-        dz = dz_next
-    return vec6(s[0], s[1], 0.0, s[3], s[4], s[5]), ep, fl, dz_prev
+    if law == LAW_PIECEWISE_LINEAR_PLASTICITY:
+        sig, ep, lam = plane_stress_radial_return(
+            sig, eps_p, E, nu, mats.params[m, P_SIGY], mats.params[m, P_ETAN], mats.curve[m], curves
+        )
+        fail = mats.params[m, P_FAIL]
+        if fail > 0.0 and ep >= fail:
+            fl = 1
+    tr = sig[0] + sig[1]
+    dz = -nu / E * (tr - s_old[0] - s_old[1]) - lam * tr / 3.0
+    return sig, ep, fl, dz
 
 
 @wp.func
@@ -83,14 +92,6 @@ def shell_frame(p0: wp.vec3, p1: wp.vec3, p2: wp.vec3, p3: wp.vec3):
     B1 = vec4(Y[1] - Y[3], Y[2] - Y[0], Y[3] - Y[1], Y[0] - Y[2]) * inv2A
     B2 = vec4(X[3] - X[1], X[0] - X[2], X[1] - X[3], X[2] - X[0]) * inv2A
     return e1, e2, e3, X, Y, Z, A, B1, B2
-
-
-@wp.func
-def elastic_plane_stress(de: vec6, E: float, nu: float):
-    # plane-stress elastic stress of a strain (tensor shear components, zz left out)
-    eb = E / (1.0 - nu * nu)
-    g2 = 2.0 * shear_modulus(E, nu)
-    return vec6(eb * (de[0] + nu * de[1]), eb * (de[1] + nu * de[0]), 0.0, g2 * de[3], g2 * de[4], g2 * de[5])
 
 
 @wp.func
