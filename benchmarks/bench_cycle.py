@@ -167,6 +167,29 @@ def time_graph(fn, reps: int, dev) -> float:
     return 1e3 * wp.get_event_elapsed_time(e0, e1) / reps
 
 
+def kernel_profile(solver, s, cycles: int) -> list:
+    """Device us per cycle of every kernel, from Warp's CUDA activity timing over ``cycles``
+    uncaptured cycles (the contact rebuild every CONTACT_REBUILD_CYCLES, as in the run); sorted,
+    largest first. Kernel times only: the gaps between uncaptured launches are not in them."""
+    import re
+
+    from warpcrash.solver import CONTACT_REBUILD_CYCLES
+
+    wp.synchronize()
+    wp.timing_begin(cuda_filter=wp.TIMING_KERNEL | wp.TIMING_MEMSET)
+    for c in range(cycles):
+        if solver.model.contacts and c % CONTACT_REBUILD_CYCLES == 0:
+            solver.rebuild_contact(s)
+        solver.step(s)
+    res = wp.timing_end()
+    tot = {}
+    for r in res:
+        name = re.sub(r"^forward kernel |_[0-9a-f]{6,}$", "", r.name)
+        t, k = tot.get(name, (0.0, 0))
+        tot[name] = (t + 1e3 * r.elapsed / cycles, k + 1)
+    return sorted(((n, t, k / cycles) for n, (t, k) in tot.items()), key=lambda e: -e[1])
+
+
 def state_bytes(model, s) -> int:
     tot = 0
     for obj in (model, s):
@@ -176,29 +199,32 @@ def state_bytes(model, s) -> int:
     return tot
 
 
-def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex", precrush: float = 0.0) -> dict:
+def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex", precrush: float = 0.0,
+          kernels: bool = False) -> dict:
     build = {"shell": build_plate, "tube": build_tube, "hex": build_block, "truck": build_truck}[kind]
     model = build(n_target, device)
     solver = wc.ExplicitSolver(model)
     cuda = wp.get_device(device).is_cuda
     s = model.state()
-    solver.advance(s, 64, use_graph=cuda)  # warm-up (compile, capture)
+    solver.advance(s, 64)  # warm-up (compile, capture; CPU: recorded launches)
+    solver.advance(s, cycles)  # the graphs of the timed block sizes
     if precrush > 0.0:  # let folds (and their contacts) form before timing
         while float(s.time.numpy()[0]) < precrush:
-            solver.advance(s, 2000, use_graph=cuda)
+            solver.advance(s, 2000)
     wp.synchronize_device(device)
     t0 = time.perf_counter()
-    solver.advance(s, cycles, use_graph=cuda)
+    solver.advance(s, cycles)
     wp.synchronize_device(device)
     us = 1e6 * (time.perf_counter() - t0) / cycles
     st = time_stages(solver, s, device, max(cycles // 10, 5))
+    prof = kernel_profile(solver, s, max(cycles // 10, 5)) if kernels and cuda else []
     floor_bytes = BYTES_PER_HEX * model.hex_count + BYTES_PER_NODE * model.node_count
     floor_bytes += BYTES_PER_SHELL * model.shell_count + (BYTES_PER_ROT_NODE * model.node_count if model.has_rotations else 0)
     floor_us = 1e6 * floor_bytes / bw if bw > 0 else float("nan")
     return dict(
         elements=model.element_count, nodes=model.node_count, us=us, ecps=model.element_count / (us * 1e-6),
         stages=st, mem=state_bytes(model, s), floor=floor_us, dt=float(s.dt.numpy()[1]),
-        overflow=int(solver.contact_overflow.numpy().sum()),
+        overflow=int(solver.contact_overflow.numpy().sum()), kernels=prof,
     )
 
 
@@ -223,6 +249,7 @@ def main():
     p.add_argument("--cycles", type=int, default=200)
     p.add_argument("--kinds", default="hex,shell", help="problem families: hex (solid block), shell (plate), tube (crush with contact), truck (idle)")
     p.add_argument("--precrush", type=float, default=1.5, help="tube: simulated time [ms] before timing, so folds are in contact")
+    p.add_argument("--kernels", action="store_true", help="CUDA: also print every kernel's device us per cycle (uncaptured)")
     a = p.parse_args()
     dev = a.device
     cuda = wp.get_device(dev).is_cuda
@@ -237,13 +264,16 @@ def main():
     print(f"{'kind':>5} {'elements':>9} {'nodes':>9} {'us/cycle':>9} {'elem-cyc/s':>11} {'elem':>6} {'cont':>6} {'broad':>6} {'dt':>5} {'node':>6} {'cons':>5} {'mem MB':>7} {'floor us':>8} {'x floor':>7}")
     for kind in a.kinds.split(","):
         for n in sizes:
-            r = bench(n, dev, a.cycles if cuda else max(a.cycles // 10, 10), bw, kind, a.precrush if kind == "tube" else 0.0)
+            r = bench(n, dev, a.cycles if cuda else max(a.cycles // 10, 10), bw, kind, a.precrush if kind == "tube" else 0.0,
+                      a.kernels)
             st = r["stages"]
             ratio = r["us"] / r["floor"] if math.isfinite(r["floor"]) else float("nan")
             print(f"{kind:>5} {r['elements']:9d} {r['nodes']:9d} {r['us']:9.1f} {r['ecps']:11.3e} {st['elements']:6.1f} "
                   f"{st.get('contact', 0.0):6.1f} {st.get('broad', 0.0):6.1f} {st['time_step']:5.1f} {st['nodes']:6.1f} "
                   f"{st.get('constraints', 0.0):5.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}"
                   f"   (dt {1e3 * r['dt']:.3g} us, contact overflow {r['overflow']})", flush=True)
+            for name, t, k in r["kernels"]:
+                print(f"      {name:<34} {t:8.2f} us/cycle  {k:5.2f} launches/cycle")
 
 
 if __name__ == "__main__":

@@ -3,7 +3,7 @@ read, so it can be captured in a CUDA graph:
 
     forces   : clear f; hex_internal_forces; discrete_forces     (f^n, element dt)
     joints   : joint_pair_forces; spotweld_forces                (penalty pairs)
-    time step: dt_partial_min -> dt_finalize                     (dt^{n+1/2}, t^{n+1})
+    time step: dt_block_min -> dt_finalize (tiled)               (dt^{n+1/2}, t^{n+1})
     rigid    : rigid_body_gather -> _groups -> rigid_body_update (bodies' v, L, q at n+1/2 / n+1)
     nodes    : node_update                                       (a^n, v^{n+1/2}, x^{n+1})
     walls    : wall_force_partial x 2 -> moving_wall_update      (moving rigid walls only)
@@ -26,10 +26,9 @@ from .kernels.pressure import shell_pressure_forces
 from .kernels.rigid_body import rigid_body_gather, rigid_body_gather_groups, rigid_body_update
 from .kernels.rigid_wall import moving_wall_update, wall_force_partial
 from .kernels.solid_hex import hex_internal_forces
-from .kernels.time_step import dt_finalize, dt_partial_min
+from .kernels.time_step import DT_BLOCK, DT_CHUNK, dt_block_min, dt_finalize
 from .model import Model, State
 
-DT_LEVEL_WIDTHS = (16384, 128)  # threads of each reduction level (elements -> 16384 -> 128 -> 1)
 CONTACT_REBUILD_CYCLES = 10  # broad-phase rebuild interval (the reach covers the motion meanwhile)
 CONTACT_CANDIDATES = 64  # segments kept per slave node at a rebuild (more: counted in contact_overflow)
 
@@ -40,12 +39,7 @@ class ExplicitSolver:
     def __init__(self, model: Model):
         self.model = model
         n = max(model.element_count, 1)
-        self.dt_levels = []
-        for width in DT_LEVEL_WIDTHS:
-            width = min(width, max(n // 8, 1))
-            if self.dt_levels and width >= self.dt_levels[-1].shape[0]:
-                continue
-            self.dt_levels.append(wp.zeros(width, dtype=float, device=model.device))
+        self.dt_partial = wp.zeros((n + DT_CHUNK - 1) // DT_CHUNK, dtype=float, device=model.device)  # one per block
         self._graphs: dict[tuple[int, int], wp.Graph] = {}
         self._moving_walls = bool(len(model.wall_ids)) and bool((model.wall_mass.numpy() > 0.0).any())
         self._grids = []
@@ -176,12 +170,11 @@ class ExplicitSolver:
         """dt^{n+1/2} = TSSFAC min_e dt_e (hierarchical reduction), t^{n+1} = t^n + dt."""
         m = self.model
         ne = m.element_count
-        src, n = s.elem_dt, ne
-        for level in self.dt_levels:
-            wp.launch(dt_partial_min, level.shape[0], inputs=[src, n], outputs=[level], device=m.device)
-            src, n = level, level.shape[0]
-        wp.launch(dt_finalize, 1, inputs=[src, float(m.controls.tssfac), float(m.controls.dt_max), int(m.dt_max_curve), m.curves],
-                  outputs=[s.dt, s.time, s.cycle], device=m.device)
+        wp.launch_tiled(dt_block_min, dim=[self.dt_partial.shape[0]], inputs=[s.elem_dt, ne], outputs=[self.dt_partial],
+                        block_dim=DT_BLOCK, device=m.device)
+        wp.launch_tiled(dt_finalize, dim=[1], inputs=[self.dt_partial, float(m.controls.tssfac), float(m.controls.dt_max),
+                                                  int(m.dt_max_curve), m.curves],
+                        outputs=[s.dt, s.time, s.cycle], block_dim=DT_BLOCK, device=m.device)
 
     def rigid_bodies(self, s: State) -> None:
         """Rigid bodies: gather nodal forces per body, integrate the 6-DOF motion (before the node
