@@ -288,7 +288,7 @@ class Model:
             t.mass, t.inertia, t.inertia_inv = (wp.zeros(1, dtype=wp.float64, device=d), wp.zeros(1, dtype=wp.mat33d, device=d),
                                                 wp.zeros(1, dtype=wp.mat33d, device=d))
             t.con = t.chunk_body = t.chunk_start = t.chunk_count = t.chunk_nodes = i1
-            t.group_body = t.group_start = t.group_count = t.body_group_start = t.body_group_count = i1
+            t.body_chunk_start = t.body_chunk_count = i1
             t.pm_curve = wp.full((1, 6), -1, dtype=int, device=d)
             t.pm_scale = wp.zeros((1, 6), dtype=float, device=d)
             self.rb = t
@@ -308,8 +308,7 @@ class Model:
         t.pm_scale = wp.array(r.pm_scale.astype(np.float32), dtype=float, device=d)
         t.chunk_body, t.chunk_start, t.chunk_count, t.chunk_nodes = (i32(r.chunk_body), i32(r.chunk_start),
                                                                      i32(r.chunk_count), i32(r.chunk_nodes))
-        t.group_body, t.group_start, t.group_count = i32(r.group_body), i32(r.group_start), i32(r.group_count)
-        t.body_group_start, t.body_group_count = i32(r.body_group_start), i32(r.body_group_count)
+        t.body_chunk_start, t.body_chunk_count = i32(r.body_chunk_start), i32(r.body_chunk_count)
         self.rb = t
 
     @property
@@ -426,7 +425,6 @@ def _rigid_state_arrays(model) -> dict:
     r = model.rigid
     nb = max(model.rigid_count, 1)
     nc = max(len(r.chunk_body), 1) if r is not None else 1
-    ng = max(len(r.group_body), 1) if r is not None else 1
     com = r.com if r is not None else np.zeros((1, 3))
     L = np.einsum("bij,bj->bi", r.inertia, r.omega0) if r is not None else np.zeros((1, 3))
     ke = 0.5 * (r.mass * (r.v0 ** 2).sum(1) + (L * r.omega0).sum(1)) if r is not None else np.zeros(1)
@@ -442,8 +440,6 @@ def _rigid_state_arrays(model) -> dict:
         rb_ke=wp.array(ke, dtype=wp.float64, device=d),
         rb_partial_f=wp.zeros(nc, dtype=wp.vec3d, device=d),
         rb_partial_t=wp.zeros(nc, dtype=wp.vec3d, device=d),
-        rb_group_f=wp.zeros(ng, dtype=wp.vec3d, device=d),
-        rb_group_t=wp.zeros(ng, dtype=wp.vec3d, device=d),
         rb_extra_t=wp.zeros(nb, dtype=wp.vec3d, device=d),
     )
 
@@ -501,10 +497,8 @@ class State:
     rb_ext_work: wp.array
     rb_ext_pending: wp.array
     rb_ke: wp.array
-    rb_partial_f: wp.array
+    rb_partial_f: wp.array  # per gather chunk: force and torque about the centre
     rb_partial_t: wp.array
-    rb_group_f: wp.array  # per group of chunks (second gather level)
-    rb_group_t: wp.array
     rb_extra_t: wp.array
     # constraints: joint pair forces [kN]; spotwelds failed flag, failure time (TF until then) [ms],
     # normal / shear force [kN]; joint stiffness angle [rad]

@@ -19,8 +19,7 @@ import numpy as np
 
 from .errors import InputError
 
-CHUNK = 32  # nodes per gather chunk (one thread each: a serial loop of at most CHUNK nodes)
-GROUP = 32  # gather chunks per group (second level; a body's update sums its groups)
+CHUNK = 256  # nodes per gather chunk (one block of kernels.rigid_body.RB_BLOCK threads each)
 G2 = np.array([-1.0, 1.0]) / np.sqrt(3.0)
 
 
@@ -45,11 +44,6 @@ class RigidBodies:
     chunk_nodes: np.ndarray
     body_chunk_start: np.ndarray
     body_chunk_count: np.ndarray
-    group_body: np.ndarray  # second gather level: GROUP consecutive chunks of one body
-    group_start: np.ndarray
-    group_count: np.ndarray
-    body_group_start: np.ndarray
-    body_group_count: np.ndarray
     density_scale: dict = None  # rigid part id -> density factor of its target mass (set_rigid_part_mass)
 
     @property
@@ -244,20 +238,10 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
             cc.append(len(part))
             cn.extend(part.tolist())
         bcc.append(len(cb) - bcs[-1])
-    # second level: groups of GROUP consecutive chunks of one body
-    gb, gs, gc, bgs, bgc = [], [], [], [], []
-    for bi in range(nbody):
-        bgs.append(len(gb))
-        for k0 in range(bcs[bi], bcs[bi] + bcc[bi], GROUP):
-            gb.append(bi)
-            gs.append(k0)
-            gc.append(min(GROUP, bcs[bi] + bcc[bi] - k0))
-        bgc.append(len(gb) - bgs[-1])
     return RigidBodies(labels=labels, first_part=first_part, mass=m, com=com, inertia=inertia, con=con,
                        node_body=node_body, pm_curve=pm_curve, pm_scale=pm_scale, v0=v_b, omega0=w_b, chunk_body=np.asarray(cb), chunk_start=np.asarray(cs),
                        chunk_count=np.asarray(cc), chunk_nodes=np.asarray(cn), body_chunk_start=np.asarray(bcs),
-                       body_chunk_count=np.asarray(bcc), group_body=np.asarray(gb), group_start=np.asarray(gs),
-                       group_count=np.asarray(gc), body_group_start=np.asarray(bgs), body_group_count=np.asarray(bgc),
+                       body_chunk_count=np.asarray(bcc),
                        density_scale={int(part_ids[pi]): float(f) for pi, f in rho_scale.items()})
 
 

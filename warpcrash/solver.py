@@ -4,7 +4,7 @@ read, so it can be captured in a CUDA graph:
     forces   : clear f; hex_internal_forces; discrete_forces     (f^n, element dt)
     joints   : joint_pair_forces; spotweld_forces                (penalty pairs)
     time step: dt_block_min -> dt_finalize (tiled)               (dt^{n+1/2}, t^{n+1})
-    rigid    : rigid_body_gather -> _groups -> rigid_body_update (bodies' v, L, q at n+1/2 / n+1)
+    rigid    : rigid_body_gather -> rigid_body_update (tiled)    (bodies' v, L, q at n+1/2 / n+1)
     nodes    : node_update                                       (a^n, v^{n+1/2}, x^{n+1})
     walls    : wall_force_partial x 2 -> moving_wall_update      (moving rigid walls only)
 
@@ -23,7 +23,7 @@ from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import shell_bt_forces
 from .kernels.nodes import node_update
 from .kernels.pressure import shell_pressure_forces
-from .kernels.rigid_body import rigid_body_gather, rigid_body_gather_groups, rigid_body_update
+from .kernels.rigid_body import RB_BLOCK, rigid_body_gather, rigid_body_update
 from .kernels.rigid_wall import moving_wall_update, wall_force_partial
 from .kernels.solid_hex import hex_internal_forces
 from .kernels.time_step import DT_BLOCK, DT_CHUNK, dt_block_min, dt_finalize
@@ -188,15 +188,13 @@ class ExplicitSolver:
             wp.launch(joint_stiffness_torques, m.joint_stiffness_count,
                       inputs=[c["js_bodies"], c["js_axis"], c["js_coef"], s.rb_quat, s.rb_omega],
                       outputs=[s.rb_extra_t, s.js_angle], device=m.device)
-        wp.launch(rigid_body_gather, len(m.rigid.chunk_body), inputs=[m.rb, s.f, s.moment, s.x, s.rb_com],
-                  outputs=[s.rb_partial_f, s.rb_partial_t], device=m.device)
-        wp.launch(rigid_body_gather_groups, len(m.rigid.group_body), inputs=[m.rb, s.rb_partial_f, s.rb_partial_t],
-                  outputs=[s.rb_group_f, s.rb_group_t], device=m.device)
-        wp.launch(rigid_body_update, m.rigid_count,
-                  inputs=[m.rb, s.rb_group_f, s.rb_group_t, s.rb_extra_t, wp.vec3(*m.gravity), int(m.gravity_curve),
-                          m.curves, s.dt, s.time],
-                  outputs=[s.rb_com, s.rb_vel, s.rb_quat, s.rb_L, s.rb_omega, s.rb_ext_work, s.rb_ext_pending, s.rb_ke],
-                  device=m.device)
+        wp.launch_tiled(rigid_body_gather, dim=[len(m.rigid.chunk_body)], inputs=[m.rb, s.f, s.moment, s.x, s.rb_com],
+                        outputs=[s.rb_partial_f, s.rb_partial_t], block_dim=RB_BLOCK, device=m.device)
+        wp.launch_tiled(rigid_body_update, dim=[m.rigid_count],
+                        inputs=[m.rb, s.rb_partial_f, s.rb_partial_t, s.rb_extra_t, wp.vec3(*m.gravity), int(m.gravity_curve),
+                                m.curves, s.dt, s.time],
+                        outputs=[s.rb_com, s.rb_vel, s.rb_quat, s.rb_L, s.rb_omega, s.rb_ext_work, s.rb_ext_pending, s.rb_ke],
+                        block_dim=RB_BLOCK, device=m.device)
 
     def node_update(self, s: State) -> None:
         """Central difference update with BCs, gravity, damping and rigid walls."""

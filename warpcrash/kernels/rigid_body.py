@@ -3,9 +3,10 @@
 and the orientation.
 
 Per cycle, after the forces and the time step:
-    rigid_body_gather : per chunk of a body's nodes, F = sum f_i, T = sum (x_i - c) x f_i + m_i,
-                        then rigid_body_gather_groups per group of 32 chunks
-    rigid_body_update : per body, v_c^{n+1/2} = v_c + dt_avg (F + M g) / M; angular momentum
+    rigid_body_gather : per chunk of up to 256 nodes of a body (one block of RB_BLOCK threads),
+                        F = sum f_i, T = sum (x_i - c) x f_i + m_i, summed by a tile reduction
+    rigid_body_update : per body (one block: its chunks' partials summed by a tile reduction,
+                        then lane 0): v_c^{n+1/2} = v_c + dt_avg (F + M g) / M; angular momentum
                         L^{n+1/2} = L + dt_avg T (exactly conserved without torque); orientation
                         q^{n+1} = exp(dt omega) q^n with omega from L at the mid-step attitude
                         (implicit midpoint, fixed-point iterations: Simo & Wong 1991 style);
@@ -20,14 +21,15 @@ from .common import CurveTable, curve_value
 
 wp.set_module_options({"enable_backward": False})
 
+RB_BLOCK = 64  # threads per block of the gather and the update (launch_tiled)
+
 
 @wp.struct
 class RigidBodyTable:
     """Bodies b: mass [kg], body-frame inertia about the centre and its inverse [kg mm^2],
     constraint bits (0-2 translation x y z, 3-5 rotation x y z, global axes); gather chunks
-    k: body chunk_body[k], nodes chunk_nodes[chunk_start[k] : + chunk_count[k]]; groups g of
-    consecutive chunks group_start[g] : + group_count[g]; body b's groups body_group_start[b] :
-    + body_group_count[b] (every serial loop is at most 32 long)."""
+    k: body chunk_body[k], nodes chunk_nodes[chunk_start[k] : + chunk_count[k]]; body b's chunks
+    body_chunk_start[b] : + body_chunk_count[b]."""
 
     mass: wp.array(dtype=wp.float64)
     inertia: wp.array(dtype=wp.mat33d)
@@ -39,11 +41,8 @@ class RigidBodyTable:
     chunk_start: wp.array(dtype=int)
     chunk_count: wp.array(dtype=int)
     chunk_nodes: wp.array(dtype=int)
-    group_body: wp.array(dtype=int)
-    group_start: wp.array(dtype=int)
-    group_count: wp.array(dtype=int)
-    body_group_start: wp.array(dtype=int)
-    body_group_count: wp.array(dtype=int)
+    body_chunk_start: wp.array(dtype=int)
+    body_chunk_count: wp.array(dtype=int)
 
 
 @wp.func
@@ -63,47 +62,38 @@ def body_omega(q: wp.quatd, inertia_inv: wp.mat33d, L: wp.vec3d):
     return wp.quat_rotate(q, inertia_inv * wp.quat_rotate_inv(q, L))
 
 
+@wp.func
+def block_sum_vec3d(a: wp.vec3d):
+    # sum over the block's lanes (tile reduction in shared memory; a fixed order for a block size)
+    return wp.tile_sum(wp.tile(a, preserve_type=True))[0]
+
+
 @wp.kernel
 def rigid_body_gather(rb: RigidBodyTable, f: wp.array(dtype=wp.vec3), moment: wp.array(dtype=wp.vec3),
                       x: wp.array(dtype=wp.vec3d), com: wp.array(dtype=wp.vec3d),
                       partial_f: wp.array(dtype=wp.vec3d), partial_t: wp.array(dtype=wp.vec3d)):
-    """Force and torque about the centre from one chunk of a body's nodes."""
-    k = wp.tid()
+    """Force and torque about the centre from one chunk of a body's nodes (launch_tiled: a block
+    per chunk, each lane every block_dim-th node)."""
+    k, lane = wp.tid()
     b = rb.chunk_body[k]
     c = com[b]
     F = wp.vec3d()
     T = wp.vec3d()
     has_rot = moment.shape[0] == f.shape[0]
-    for j in range(rb.chunk_count[k]):
+    j = lane
+    while j < rb.chunk_count[k]:
         i = rb.chunk_nodes[rb.chunk_start[k] + j]
         fi = wp.vec3d(f[i])
         F += fi
         T += wp.cross(x[i] - c, fi)
         if has_rot:
             T += wp.vec3d(moment[i])
-    partial_f[k] = F
-    partial_t[k] = T
-
-
-@wp.func
-def sum_partials(pf: wp.array(dtype=wp.vec3d), pt: wp.array(dtype=wp.vec3d), start: int, count: int):
-    # F, T summed over partials start .. start + count (fixed order)
-    F = wp.vec3d()
-    T = wp.vec3d()
-    for j in range(count):
-        F += pf[start + j]
-        T += pt[start + j]
-    return F, T
-
-
-@wp.kernel
-def rigid_body_gather_groups(rb: RigidBodyTable, partial_f: wp.array(dtype=wp.vec3d), partial_t: wp.array(dtype=wp.vec3d),
-                             group_f: wp.array(dtype=wp.vec3d), group_t: wp.array(dtype=wp.vec3d)):
-    """Second gather level: the chunks of one group of a body."""
-    g = wp.tid()
-    F, T = sum_partials(partial_f, partial_t, rb.group_start[g], rb.group_count[g])
-    group_f[g] = F
-    group_t[g] = T
+        j += wp.block_dim()
+    F = block_sum_vec3d(F)
+    T = block_sum_vec3d(T)
+    if lane == 0:
+        partial_f[k] = F
+        partial_t[k] = T
 
 
 @wp.kernel
@@ -114,13 +104,24 @@ def rigid_body_update(rb: RigidBodyTable, partial_f: wp.array(dtype=wp.vec3d), p
                       ang_mom: wp.array(dtype=wp.vec3d), omega: wp.array(dtype=wp.vec3d),
                       ext_work: wp.array(dtype=wp.float64), ext_pending: wp.array(dtype=wp.float64),
                       ke: wp.array(dtype=wp.float64)):
-    """One body: translation, angular momentum, orientation (see module docstring)."""
-    b = wp.tid()
+    """One body: translation, angular momentum, orientation (see module docstring); launch_tiled, a
+    block per body: its lanes sum the chunk partials, lane 0 integrates."""
+    b, lane = wp.tid()
+    F = wp.vec3d()
+    T = wp.vec3d()
+    j = lane
+    while j < rb.body_chunk_count[b]:
+        F += partial_f[rb.body_chunk_start[b] + j]
+        T += partial_t[rb.body_chunk_start[b] + j]
+        j += wp.block_dim()
+    F = block_sum_vec3d(F)
+    T = block_sum_vec3d(T)
+    if lane != 0:
+        return
     M = rb.mass[b]
     h0 = wp.float64(dt[0])
     h1 = wp.float64(dt[1])
     ha = wp.float64(0.5) * (h0 + h1)
-    F, T = sum_partials(partial_f, partial_t, rb.body_group_start[b], rb.body_group_count[b])
     T += extra_t[b]
     g = gravity
     if gravity_curve >= 0:
