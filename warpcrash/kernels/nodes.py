@@ -160,8 +160,9 @@ def node_update(
         accumulate_contact_work(f_contact, contact_work, contact_pending, i, dx_back, dx_ahead)
     ext_work[i] = ext_work[i] + ext_pending[i] + wp.dot(fx, dx_back)
     ext_pending[i] = wp.dot(fx, dx_ahead)
-    damp_work[i] = damp_work[i] + damp_pending[i] - wp.dot(fdd, dx_back)
-    damp_pending[i] = -wp.dot(fdd, dx_ahead)
+    if mass_damping != 0.0:  # without damping both stay 0: their 32 bytes per node are not moved
+        damp_work[i] = damp_work[i] + damp_pending[i] - wp.dot(fdd, dx_back)
+        damp_pending[i] = -wp.dot(fdd, dx_ahead)
     # rotational degrees of freedom (shell and beam nodes): omega^{n+1/2} = omega^{n-1/2} + dt_avg M / I
     inr = float(0.0)
     if inertia.shape[0] == mass.shape[0]:
@@ -183,8 +184,9 @@ def node_update(
             al = (wn - wo) * (1.0 / ha)
         ext_work[i] = ext_work[i] + wp.float64(wp.dot(me + mc, dw_back))
         ext_pending[i] = ext_pending[i] + wp.float64(wp.dot(me + mc, dw_ahead))
-        damp_work[i] = damp_work[i] - wp.float64(wp.dot(mdm, dw_back))
-        damp_pending[i] = damp_pending[i] - wp.float64(wp.dot(mdm, dw_ahead))
+        if mass_damping != 0.0:
+            damp_work[i] = damp_work[i] - wp.float64(wp.dot(mdm, dw_back))
+            damp_pending[i] = damp_pending[i] - wp.float64(wp.dot(mdm, dw_ahead))
         omega[i] = wn
         alpha[i] = al
     a[i] = acc
