@@ -160,8 +160,6 @@ def plane_stress_radial_return(
     ca = E / (3.0 * (1.0 - nu))
     cb = 2.0 * G
     lam = float(0.0)
-    a = float(1.0)
-    b = float(1.0)
     for _it in range(20):
         a = 1.0 + ca * lam
         b = 1.0 + cb * lam
