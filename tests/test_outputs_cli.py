@@ -87,8 +87,15 @@ def test_cli_runs_default_scenario(tmp_path):
 
 def test_no_recompilation_after_warmup(tmp_path, device):
     """Models of other sizes, materials and element mixes reuse the compiled kernels: no new
-    module binaries appear in the kernel cache."""
-    wc.simulate(two_part_model(device).finalize(device), str(tmp_path / "a"))
+    module binaries appear in the kernel cache. The warm-up model has every element family the
+    second one has (hex and a discrete spring): a family's module compiles once, at its first run,
+    so with an empty cache a family first seen in the second model would compile there."""
+    w = two_part_model(device)
+    w.add_section_discrete(2)
+    w.add_material_spring_elastic(4, 1.0)
+    w.add_part(40, 2, 4)
+    w.add_discrete(9001, 40, 1, 1001)
+    wc.simulate(w.finalize(device), str(tmp_path / "a"))
     cache = wp.config.kernel_cache_dir
 
     def entries():
