@@ -4,6 +4,13 @@
 #   checks  benchmarks/gpu_checks.py (tube crush, run-to-run agreement)
 #   bench   benchmarks/bench_cycle.py hex/shell 10k..2M and the tube with contact
 #   fine    the tube crush with a 1.25 mm mesh (mesh convergence, too slow for the CPU)
+#   gtests  the rigid-body and capture tests on cuda:0 (the tiled reductions' GPU path)
+#   truck   bench_cycle.py, the fine truck (h 20 mm), per-kernel times
+#   shell   bench_cycle.py, the 1M-shell plate, per-kernel times
+#   tube200 bench_cycle.py, the 200k tube with contact, per-kernel times
+#   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=20), results in $OUT/lt
+#   idle    the fine-mesh idle run, results in $OUT/idle
+# Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).
 # Warp must be importable (SH/device/with-warp sets PYTHONPATH).
 set -u
 OUT=${OUT:-/tmp/out}
@@ -19,8 +26,17 @@ for st in "$@"; do
     bench)  timeout 400 python3 benchmarks/bench_cycle.py --kinds hex,shell --sizes 10000,100000,1000000,2000000 ;;
     tube)   timeout 420 python3 benchmarks/bench_cycle.py --kinds tube --sizes 20000,200000 --precrush 0.5 ;;
     fine)   timeout 500 python3 benchmarks/gpu_checks.py --device cuda --h 1.25 --repeat-end 0.5 ;;
+    gtests) WARPCRASH_TEST_DEVICE=cuda:0 timeout ${T_gtests:-200} python3 -m pytest -q -p no:cacheprovider \
+              tests/test_rigid.py tests/test_capture.py ;;
+    truck)  timeout ${T_truck:-200} python3 benchmarks/bench_cycle.py --kinds truck --sizes 135000 --kernels ;;
+    shell)  timeout ${T_shell:-200} python3 benchmarks/bench_cycle.py --kinds shell --sizes 1000000 --kernels ;;
+    tube200) timeout ${T_tube200:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --kernels ;;
+    lt|idle) sc=$st; [ $st = lt ] && sc=linear_track
+            T=T_$st; WARPCRASH_TRUCK_H=20 timeout ${!T:-540} python3 -m warpcrash.cli run scenarios/$sc.py \
+              --device cuda --out "$OUT/$st" && python3 -m warpcrash.vehicles.checks $sc "$OUT/$st" --h 20 ;;
     *) echo "unknown stage $st" ;;
   esac > "$OUT/$st.log" 2>&1
   echo "$st rc $?" | tee -a "$OUT/rc.txt"
   tail -5 "$OUT/$st.log"
 done
+touch "$OUT/done"
