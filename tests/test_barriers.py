@@ -103,6 +103,44 @@ def test_moving_wall_on_spring_rebounds_with_momentum_and_energy(device, tmp_pat
     assert abs(-g[-1, names.index("external_work")] / loss - 1.0) < 0.05
 
 
+def test_two_moving_walls_sweeping_many_nodes_conserve_momentum(device):
+    """Two moving walls (normals -x and +y, 1 kg at 10 mm/ms) each sweep a cloud of 10,000 free
+    point masses (0.1 kg in all) at rest: more nodes per wall than one block of the wall force sum
+    (WALL_CHUNK), so the sum runs over several blocks. Momentum along each normal (wall + its
+    nodes) stays M V0: relative 1e-5 (the nodal constraint forces are float32, ~1e-7 each over
+    ~1400 cycles); the wall ends at most at the perfectly inelastic speed M V0 / (M + m), within
+    1% of it (a node given the wall's velocity of the last step may lead it by m_i/M)."""
+    from warpcrash.kernels.rigid_wall import WALL_CHUNK
+
+    M, V0, n, m = 1.0, 10.0, 10_000, 1.0e-5
+    assert n > 2 * WALL_CHUNK
+    rng = np.random.default_rng(7)
+    b = wc.ModelBuilder()
+    clouds = []
+    for w, (origin, normal) in enumerate((((0.0, 0.0, 0.0), (-1.0, 0.0, 0.0)), ((1000.0, 0.0, 0.0), (0.0, 1.0, 0.0)))):
+        nids = np.arange(1, n + 1) + w * n
+        xyz = np.asarray(origin) + rng.uniform(0.0, 10.0, (n, 3))
+        b.add_nodes(nids, xyz)
+        for k in nids:
+            b.add_mass(int(k), int(k), m)
+        start = np.asarray(origin) + (10.5 if w == 0 else -0.5) * np.abs(normal)
+        b.add_rigid_wall(w + 1, tuple(start), normal, nodes=list(nids), mass=M, velocity=V0)
+        clouds.append((nids, np.asarray(normal)))
+    b.controls.dt_max = 1.0e-3
+    model = b.finalize(device)
+    _, s = run_sampled(model, 1.4, every=100)
+    v = s.v.numpy()
+    vw = s.wall_vel.numpy()
+    V1 = M * V0 / (M + n * m)
+    for w, (nids, normal) in enumerate(clouds):
+        idx = np.nonzero(np.isin(model.node_ids, nids))[0]
+        Vw = float(vw[w] @ normal)
+        p = M * Vw + m * (v[idx] @ normal).sum()
+        assert abs(p / (M * V0) - 1.0) < 1e-5, (w, p)
+        assert Vw <= V1 * (1.0 + 1e-5) and Vw > 0.99 * V1, (w, Vw, V1)
+        assert (v[idx] @ normal).min() >= 0.99 * Vw  # every node swept along
+
+
 def test_elastic_sphere_drop_on_rigid_ground_part(device):
     """Solid elastic sphere (R 10 mm, 6^3 hexes) falling at 1 m/s on a rigid ground part through
     nodes-to-surface contact, frictionless: rebound speed within 3% of the impact speed, total

@@ -12,9 +12,9 @@ import numpy as np
 import warp as wp
 
 from .kernels.common import mat34, vec6
+from .kernels.rigid_wall import WALL_CHUNK
 from .kernels.shell_bt import vec5
 
-WALL_REDUCE_WIDTHS = (8192, 64)  # nodes -> 8192 -> 64 partial sums per wall -> 1 (moving walls)
 
 
 @dataclass
@@ -389,8 +389,7 @@ class Model:
             wall_force=wp.zeros((max(len(self.wall_ids), 1), nn), dtype=wp.vec3, device=d),
             wall_disp=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.vec3d, device=d),
             wall_vel=wp.array(self.wall_v0.astype(np.float64), dtype=wp.vec3d, device=d),
-            wall_partial=wp.zeros((max(len(self.wall_ids), 1), min(WALL_REDUCE_WIDTHS[0], max(nn // 16, 1))), dtype=wp.vec3, device=d),
-            wall_partial2=wp.zeros((max(len(self.wall_ids), 1), min(WALL_REDUCE_WIDTHS[1], max(nn // 16, 1))), dtype=wp.vec3, device=d),
+            wall_partial=wp.zeros((max(len(self.wall_ids), 1), -(-nn // WALL_CHUNK)), dtype=wp.vec3d, device=d),
             wall_work=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.float64, device=d),
             wall_pending=wp.zeros(max(len(self.wall_ids), 1), dtype=wp.float64, device=d),
             **_rigid_state_arrays(self),
@@ -483,7 +482,6 @@ class State:
     wall_disp: wp.array
     wall_vel: wp.array
     wall_partial: wp.array
-    wall_partial2: wp.array
     wall_work: wp.array
     wall_pending: wp.array
     wall_ke: wp.array

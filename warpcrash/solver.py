@@ -6,7 +6,7 @@ read, so it can be captured in a CUDA graph:
     time step: dt_block_min -> dt_finalize (tiled)               (dt^{n+1/2}, t^{n+1})
     rigid    : rigid_body_gather -> rigid_body_update (tiled)    (bodies' v, L, q at n+1/2 / n+1)
     nodes    : node_update                                       (a^n, v^{n+1/2}, x^{n+1})
-    walls    : wall_force_partial x 2 -> moving_wall_update      (moving rigid walls only)
+    walls    : wall_force_block_sum -> moving_wall_update       (moving rigid walls only)
 
 With contact, every CONTACT_REBUILD_CYCLES cycles begin with the broad-phase rebuild (segment
 centroids, one hash-grid build per size class, candidate lists), captured in the same graph.
@@ -24,7 +24,7 @@ from .kernels.shell_bt import shell_bt_forces
 from .kernels.nodes import node_update
 from .kernels.pressure import shell_pressure_forces
 from .kernels.rigid_body import RB_BLOCK, rigid_body_gather, rigid_body_update
-from .kernels.rigid_wall import moving_wall_update, wall_force_partial
+from .kernels.rigid_wall import WALL_BLOCK, moving_wall_update, wall_force_block_sum
 from .kernels.solid_hex import hex_internal_forces
 from .kernels.time_step import DT_BLOCK, DT_CHUNK, dt_block_min, dt_finalize
 from .model import Model, State
@@ -211,11 +211,12 @@ class ExplicitSolver:
             device=m.device,
         )
         if self._moving_walls:
-            # fixed-order two-level sums of the nodal wall forces (nodes -> 8192 -> 64), then the wall
-            wp.launch(wall_force_partial, s.wall_partial.shape, inputs=[s.wall_force], outputs=[s.wall_partial], device=m.device)
-            wp.launch(wall_force_partial, s.wall_partial2.shape, inputs=[s.wall_partial], outputs=[s.wall_partial2], device=m.device)
-            wp.launch(moving_wall_update, len(m.wall_ids), inputs=[m.walls, s.wall_partial2, s.dt],
-                      outputs=[s.wall_disp, s.wall_vel, s.wall_work, s.wall_pending, s.wall_ke], device=m.device)
+            # fixed-order sums of the nodal wall forces: a block per WALL_CHUNK nodes, then a block per wall
+            wp.launch_tiled(wall_force_block_sum, dim=list(s.wall_partial.shape), inputs=[s.wall_force],
+                            outputs=[s.wall_partial], block_dim=WALL_BLOCK, device=m.device)
+            wp.launch_tiled(moving_wall_update, dim=[len(m.wall_ids)], inputs=[m.walls, s.wall_partial, s.dt],
+                            outputs=[s.wall_disp, s.wall_vel, s.wall_work, s.wall_pending, s.wall_ke],
+                            block_dim=WALL_BLOCK, device=m.device)
 
     def step(self, s: State) -> None:
         """One cycle, in place: forces at t, dt, a = F/m, v at t+dt/2, x at t+dt."""

@@ -18,6 +18,13 @@ BIG_DT = wp.constant(1.0e30)
 
 
 @wp.func
+def block_sum_vec3d(a: wp.vec3d):
+    # sum over the block's lanes (launch_tiled; a tile reduction in shared memory, in a fixed order
+    # for a block size, so the result repeats bit for bit)
+    return wp.tile_sum(wp.tile(a, preserve_type=True))[0]
+
+
+@wp.func
 def voigt_to_mat(s: vec6):
     return wp.mat33(s[0], s[3], s[5], s[3], s[1], s[4], s[5], s[4], s[2])
 

@@ -17,7 +17,7 @@ v_i = (x^{n+1} - x^n) / dt.
 """
 import warp as wp
 
-from .common import CurveTable, curve_value
+from .common import CurveTable, block_sum_vec3d, curve_value
 
 wp.set_module_options({"enable_backward": False})
 
@@ -60,12 +60,6 @@ def quat_exp(w: wp.vec3d, h: wp.float64):
 def body_omega(q: wp.quatd, inertia_inv: wp.mat33d, L: wp.vec3d):
     # omega = R I^-1 R^T L (world frame)
     return wp.quat_rotate(q, inertia_inv * wp.quat_rotate_inv(q, L))
-
-
-@wp.func
-def block_sum_vec3d(a: wp.vec3d):
-    # sum over the block's lanes (tile reduction in shared memory; a fixed order for a block size)
-    return wp.tile_sum(wp.tile(a, preserve_type=True))[0]
 
 
 @wp.kernel

@@ -12,7 +12,12 @@ axis, radius, length), 2 solid prism: a convex profile (half-planes n_u u + n_v 
 """
 import warp as wp
 
+from .common import block_sum_vec3d
+
 wp.set_module_options({"enable_backward": False})
+
+WALL_BLOCK = 256  # threads per block of the moving-wall force sums (launch_tiled)
+WALL_CHUNK = 16 * WALL_BLOCK  # nodes per block of the first sum
 
 WALL_PLANE = 0
 WALL_CYLINDER = 1
@@ -105,35 +110,44 @@ def wall_constrained_velocity(walls: WallTable, w: int, origin: wp.vec3d, vwall:
 
 
 @wp.kernel
-def wall_force_partial(wall_force: wp.array2d(dtype=wp.vec3), partial: wp.array2d(dtype=wp.vec3)):
-    """Strided partial sums of each wall's nodal forces (one level of a fixed-order reduction)."""
-    w, j = wp.tid()
-    nb = partial.shape[1]
-    acc = wp.vec3()
-    i = j
-    while i < wall_force.shape[1]:
-        acc += wall_force[w, i]
-        i += nb
-    partial[w, j] = acc
+def wall_force_block_sum(wall_force: wp.array2d(dtype=wp.vec3), partial: wp.array2d(dtype=wp.vec3d)):
+    """partial[w, b] = sum of wall w's nodal forces over nodes [b WALL_CHUNK, (b + 1) WALL_CHUNK)
+    (launch_tiled, WALL_BLOCK threads: coalesced strided loads, then a tile sum in a fixed order)."""
+    w, b, lane = wp.tid()
+    acc = wp.vec3d()
+    i = b * WALL_CHUNK + lane
+    end = wp.min((b + 1) * WALL_CHUNK, wall_force.shape[1])
+    while i < end:
+        acc += wp.vec3d(wall_force[w, i])
+        i += wp.block_dim()
+    acc = block_sum_vec3d(acc)
+    if lane == 0:
+        partial[w, b] = acc
 
 
 @wp.kernel
-def moving_wall_update(walls: WallTable, partial: wp.array2d(dtype=wp.vec3), dt: wp.array(dtype=float),
+def moving_wall_update(walls: WallTable, partial: wp.array2d(dtype=wp.vec3d), dt: wp.array(dtype=float),
                        disp: wp.array(dtype=wp.vec3d), vel: wp.array(dtype=wp.vec3d),
                        work: wp.array(dtype=wp.float64), pending: wp.array(dtype=wp.float64),
                        ke: wp.array(dtype=wp.float64)):
     """Moving wall: v^{n+1/2} = v^{n-1/2} + dt_avg F^n / M, u^{n+1} = u^n + dt v^{n+1/2}; its force
-    work (trapezoidal) and KE^n = 1/2 M v^{n-1/2} . v^{n+1/2} enter the energy balance."""
-    w = wp.tid()
+    work (trapezoidal) and KE^n = 1/2 M v^{n-1/2} . v^{n+1/2} enter the energy balance
+    (launch_tiled, a block of WALL_BLOCK threads per wall: F from the block sums, then lane 0)."""
+    w, lane = wp.tid()
     M = walls.mass[w]
     if M <= 0.0:
         return
-    F = wp.vec3()
-    for j in range(partial.shape[1]):
-        F += partial[w, j]
+    acc = wp.vec3d()
+    j = lane
+    while j < partial.shape[1]:
+        acc += partial[w, j]
+        j += wp.block_dim()
+    F = block_sum_vec3d(acc)
+    if lane != 0:
+        return
     # only the normal motion is free (LS-DYNA: the wall moves along its normal)
     ax = walls.axis[w]
-    Fn = wp.dot(wp.vec3d(F), ax)
+    Fn = wp.dot(F, ax)
     h0 = dt[0]
     h1 = dt[1]
     ha = wp.float64(0.5 * (h0 + h1))
