@@ -9,7 +9,8 @@ Variants: base (as shipped), block 128 / 64 (launch block size), no-atomics (for
 not added: a race, timing only: the bound on the scatter cost), nip1 (one point through the
 thickness), f32-xv (positions and velocities read as float32: the element side of the
 float32-only alternative), and a node-update pair (x += v dt, v += f/m dt with float64 or float32
-x and v: the node side of it). ``--extra`` times another shell_bt.py source (e.g. an older one).
+x and v: the node side of it), register caps (``cuda_max_registers``, with a block size), and
+``--extra`` another shell_bt.py source (e.g. an older one; repeatable, NAME=FILE).
 """
 from __future__ import annotations
 
@@ -64,7 +65,8 @@ def integrate_f32(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), f: wp.
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=1_000_000)
-    ap.add_argument("--extra", default=None)
+    ap.add_argument("--extra", action="append", default=[], metavar="[NAME=]FILE.py",
+                    help="another shell_bt.py source to time (repeatable)")
     ap.add_argument("--device", default="cuda")
     ap.add_argument("--only", default=None, help="comma-separated variant names to time (default: all)")
     a = ap.parse_args()
@@ -81,8 +83,13 @@ def main():
                    .replace("v: wp.array(dtype=wp.vec3d),", "v: wp.array(dtype=wp.vec3),")
                    .replace("* wp.float64(0.25)", "* 0.25"), 256, None, True),
     }
-    if a.extra:
-        variants["extra"] = (open(a.extra).read(), 256, None, False)
+    # register caps (__maxnreg__): session 5's kernel used ~200 registers, one 256-thread block per SM
+    for regs, bd in ((168, 128), (128, 256), (128, 128), (96, 128)):
+        variants[f"maxreg {regs}/{bd}"] = (src.replace("@wp.kernel\ndef shell_bt_forces",
+                                                        f"@wp.kernel(cuda_max_registers={regs})\ndef shell_bt_forces"), bd, None, False)
+    for k, spec in enumerate(a.extra):
+        name, path = spec.split("=", 1) if "=" in spec else (f"extra{k if k else ''}", spec)
+        variants[name] = (open(path).read(), 256, None, False)
     if a.only:
         keep = [k.strip() for k in a.only.split(",")]
         variants = {k: v for k, v in variants.items() if k in keep}
@@ -95,9 +102,9 @@ def main():
     x32 = wp.array(s.x.numpy().astype(np.float32), dtype=wp.vec3, device=dev)
     v32 = wp.array(s.v.numpy().astype(np.float32), dtype=wp.vec3, device=dev)
     print(f"device {dev.name}  shells {m.shell_count}  nodes {m.node_count}  warp {wp.__version__}")
-    print(f"{'variant':>12} {'block':>5} {'us':>8}")
+    print(f"{'variant':>16} {'block':>5} {'us':>8}")
     for k, (text, bd, nip, f32) in variants.items():
-        K = load_variant("shell_variant_" + k.replace(" ", "_").replace("-", "_"), text).shell_bt_forces
+        K = load_variant("shell_variant_" + "".join(c if c.isalnum() else "_" for c in k), text).shell_bt_forces
         nip_arr = m.part_nip if nip is None else wp.array(np.full(m.part_nip.shape[0], nip, np.int32), dtype=int, device=dev)
         xa, va = (x32, v32) if f32 else (s.x, s.v)
         args = dict(inputs=[m.sh_nodes, m.sh_part, m.sh_ip_offset, m.part_mat, m.part_hg_type, m.part_hg_coef,
@@ -106,10 +113,10 @@ def main():
                     outputs=[s.sh_thick, s.sh_stress, s.sh_eps_p, s.sh_hg, s.sh_ie, s.sh_hge, s.sh_failed, s.f, s.moment,
                              s.elem_dt])
         us = bench_cycle.time_graph(lambda: wp.launch(K, m.shell_count, device=dev, block_dim=bd, **args), 5 if dev.is_cpu else 50, dev)
-        print(f"{k:>12} {bd:5d} {us:8.1f}", flush=True)
+        print(f"{k:>16} {bd:5d} {us:8.1f}", flush=True)
     for name, K, xa, va in (("node f64", integrate_f64, s.x, s.v), ("node f32", integrate_f32, x32, v32)):
         us = bench_cycle.time_graph(lambda: wp.launch(K, m.node_count, inputs=[xa, va, s.f, m.mass, 1e-6], device=dev), 5 if dev.is_cpu else 50, dev)
-        print(f"{name:>12} {256:5d} {us:8.1f}", flush=True)
+        print(f"{name:>16} {256:5d} {us:8.1f}", flush=True)
 
 
 if __name__ == "__main__":

@@ -8,6 +8,8 @@
 #   truck   bench_cycle.py, the fine truck (h 20 mm), per-kernel times
 #   shell   bench_cycle.py, the 1M-shell plate, per-kernel times
 #   tube200 bench_cycle.py, the 200k tube with contact, per-kernel times
+#   variants bench_kernel_variants.py, 1M shells: block sizes, register caps (+ $VEXTRA: --extra N=F)
+#   regs    kernel_registers.py (registers per thread, as compiled there)
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=20), results in $OUT/lt
 #   idle    the fine-mesh idle run, results in $OUT/idle
 # Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).
@@ -31,6 +33,9 @@ for st in "$@"; do
     truck)  timeout ${T_truck:-200} python3 benchmarks/bench_cycle.py --kinds truck --sizes 135000 --kernels ;;
     shell)  timeout ${T_shell:-200} python3 benchmarks/bench_cycle.py --kinds shell --sizes 1000000 --kernels ;;
     tube200) timeout ${T_tube200:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --kernels ;;
+    variants) timeout ${T_variants:-300} python3 benchmarks/bench_kernel_variants.py --n 1000000 \
+              --only "base,block 128,block 64,maxreg 168/128,maxreg 128/256,maxreg 128/128,maxreg 96/128,${VONLY:-}" ${VEXTRA:-} ;;
+    regs)   timeout 120 python3 benchmarks/kernel_registers.py ;;
     lt|idle) sc=$st; [ $st = lt ] && sc=linear_track
             T=T_$st; WARPCRASH_TRUCK_H=20 timeout ${!T:-540} python3 -m warpcrash.cli run scenarios/$sc.py \
               --device cuda --out "$OUT/$st" && python3 -m warpcrash.vehicles.checks $sc "$OUT/$st" --h 20 ;;
