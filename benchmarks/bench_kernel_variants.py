@@ -5,7 +5,7 @@ change, loaded as its own module; all run on the same plate state (bench_cycle.b
 
     python benchmarks/bench_kernel_variants.py [--n 1000000] [--extra OLD_SHELL_BT.py]
 
-Variants: base (as shipped), block 128 / 64 (launch block size), no-atomics (forces stored,
+Variants: base (as shipped, block SHELL_BLOCK), block 256 / 64 (launch block size), no-atomics (forces stored,
 not added: a race, timing only: the bound on the scatter cost), nip1 (one point through the
 thickness), f32-xv (positions and velocities read as float32: the element side of the
 float32-only alternative), and a node-update pair (x += v dt, v += f/m dt with float64 or float32
@@ -28,6 +28,7 @@ sys.path.insert(0, HERE)
 import bench_cycle  # noqa: E402
 
 import warpcrash as wc  # noqa: E402
+from warpcrash.kernels.shell_bt import SHELL_BLOCK  # noqa: E402
 
 
 def load_variant(name: str, text: str):
@@ -73,15 +74,15 @@ def main():
     dev = wp.get_device(a.device)
     src = open(os.path.join(HERE, "..", "warpcrash", "kernels", "shell_bt.py")).read()
     variants = {
-        "base": (src, 256, None, False),
-        "block 128": (src, 128, None, False),
+        "base": (src, SHELL_BLOCK, None, False),
+        "block 256": (src, 256, None, False),
         "block 64": (src, 64, None, False),
         "no-atomics": (src.replace("wp.atomic_add(f, n, fg)", "f[n] = fg").replace("wp.atomic_add(moment, n, mg)", "moment[n] = mg"),
-                       256, None, False),
-        "nip1": (src, 256, 1, False),
+                       SHELL_BLOCK, None, False),
+        "nip1": (src, SHELL_BLOCK, 1, False),
         "f32-xv": (src.replace("x: wp.array(dtype=wp.vec3d),", "x: wp.array(dtype=wp.vec3),")
                    .replace("v: wp.array(dtype=wp.vec3d),", "v: wp.array(dtype=wp.vec3),")
-                   .replace("* wp.float64(0.25)", "* 0.25"), 256, None, True),
+                   .replace("* wp.float64(0.25)", "* 0.25"), SHELL_BLOCK, None, True),
     }
     # register caps (__maxnreg__): session 5's kernel used ~200 registers, one 256-thread block per SM
     for regs, bd in ((168, 128), (128, 256), (128, 128), (96, 128)):
@@ -89,7 +90,7 @@ def main():
                                                         f"@wp.kernel(cuda_max_registers={regs})\ndef shell_bt_forces"), bd, None, False)
     for k, spec in enumerate(a.extra):
         name, path = spec.split("=", 1) if "=" in spec else (f"extra{k if k else ''}", spec)
-        variants[name] = (open(path).read(), 256, None, False)
+        variants[name] = (open(path).read(), SHELL_BLOCK, None, False)
     if a.only:
         keep = [k.strip() for k in a.only.split(",")]
         variants = {k: v for k, v in variants.items() if k in keep}

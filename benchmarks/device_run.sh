@@ -34,7 +34,7 @@ for st in "$@"; do
     shell)  timeout ${T_shell:-200} python3 benchmarks/bench_cycle.py --kinds shell --sizes 1000000 --kernels ;;
     tube200) timeout ${T_tube200:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --kernels ;;
     variants) timeout ${T_variants:-300} python3 benchmarks/bench_kernel_variants.py --n 1000000 \
-              --only "base,block 128,block 64,maxreg 168/128,maxreg 128/256,maxreg 128/128,maxreg 96/128,${VONLY:-}" ${VEXTRA:-} ;;
+              --only "base,block 256,block 64,maxreg 168/128,maxreg 128/256,maxreg 128/128,maxreg 96/128,${VONLY:-}" ${VEXTRA:-} ;;
     regs)   timeout 120 python3 benchmarks/kernel_registers.py ;;
     lt|idle) sc=$st; [ $st = lt ] && sc=linear_track
             T=T_$st; WARPCRASH_TRUCK_H=20 timeout ${!T:-540} python3 -m warpcrash.cli run scenarios/$sc.py \

@@ -20,7 +20,7 @@ from .kernels.beam import beam_forces
 from .kernels.constraints import joint_pair_forces, joint_stiffness_torques, spotweld_forces
 from .kernels.contact import contact_candidates, contact_nodes_to_segments, segment_centroids
 from .kernels.discrete import discrete_forces
-from .kernels.shell_bt import shell_bt_forces
+from .kernels.shell_bt import SHELL_BLOCK, shell_bt_forces
 from .kernels.nodes import node_update
 from .kernels.pressure import shell_pressure_forces
 from .kernels.rigid_body import RB_BLOCK, rigid_body_gather, rigid_body_update
@@ -103,6 +103,7 @@ class ExplicitSolver:
                         s.x, s.v, s.omega, s.dt, off["shell"]],
                 outputs=[s.sh_thick, s.sh_stress, s.sh_eps_p, s.sh_hg, s.sh_ie, s.sh_hge, s.sh_failed,
                          s.f, s.moment, s.elem_dt],
+                block_dim=SHELL_BLOCK,
                 device=m.device,
             )
         if m.pr_shells.shape[0]:

@@ -29,6 +29,8 @@ from .materials import (
 
 wp.set_module_options({"enable_backward": False})
 
+SHELL_BLOCK = 128  # threads per block: at 163 registers per thread (sm_90) an SM holds three
+# blocks of 128 (12 warps), but only one of 256 (8 warps)
 vec4 = wp.vec4
 vec5 = wp.types.vector(5, wp.float32)
 """Shell hourglass generalized forces: membrane x, membrane y, w, bending x, bending y."""
@@ -216,7 +218,48 @@ def shell_bt_forces(
     gyz = wp.dot(B2m, VZ) - wp.dot(Nc, WX)
 
     kappa = part_shear_factor[part]
+    # the hourglass forces and the time step come before the stress points, and the frame is
+    # computed again after them: nothing of the frame is held through the through-thickness loop
+    # (sm_90: 163 registers per thread against 195, benchmarks/kernel_registers.py)
+    # hourglass: gamma = h - (h.x) B1 - (h.y) B2, h = (1, -1, 1, -1)
+    hv = vec4(1.0, -1.0, 1.0, -1.0)
+    hx = wp.dot(hv, X)
+    hy = wp.dot(hv, Y)
+    gam = hv - hx * B1 - hy * B2
+    bb = wp.dot(B1, B1) + wp.dot(B2, B2)
+    qm = part_hg_coef[part]
+    if tri:
+        qm = 0.0
+    c = wp.sqrt(E / (rho * (1.0 - nu * nu)))
+    lmax = wp.max(wp.max(wp.length(p1 - p0), wp.length(p2 - p1)), wp.max(wp.length(p3 - p2), wp.length(p0 - p3)))
+    Ls = A / lmax
+    km = qm * E * t * A * bb / 8.0
+    kw = qm * kappa * G * t * t * t * bb / 12.0
+    kb = qm * E * t * t * t * A * bb / 192.0
+    qd = vec5(wp.dot(gam, VX), wp.dot(gam, VY), wp.dot(gam, VZ), wp.dot(gam, WX), wp.dot(gam, WY))
+    kk = vec5(km, km, kw, kb, kb)
+    Hq = sh_hg[e]
+    Qh = vec5()
+    dHG = float(0.0)
+    stiff = part_hg_type[part] > 3
+    tau = Ls / c
+    for j in range(5):
+        if stiff:
+            q_old = Hq[j]
+            Hq[j] = q_old + kk[j] * qd[j] * h
+            Qh[j] = Hq[j]
+            dHG += 0.5 * (q_old + Hq[j]) * qd[j] * h
+        else:
+            Qh[j] = kk[j] * tau * qd[j]
+            dHG += 0.5 * (Hq[j] + Qh[j]) * qd[j] * h
+            Hq[j] = Qh[j]
+    sh_hg[e] = Hq
+
     beta = part_stiffness_damping[part]
+    # LS-DYNA shell dt: L_s / c, L_s = A / longest side, c = sqrt(E / (rho (1 - nu^2))); with
+    # stiffness damping (damping ratio z = beta c / L_s of the highest mode) times sqrt(1 + z^2) - z
+    zd = beta * c / Ls
+    elem_dt[dt_offset + e] = Ls / c * (wp.sqrt(1.0 + zd * zd) - zd)
     ip0 = part_ip_start[part]
     nip = part_nip[part]
     off = sh_ip_offset[e]
@@ -261,39 +304,7 @@ def shell_bt_forces(
         dE += wt * 0.5 * voigt_double_dot(s_old + s_new, de)
         dzz += 0.5 * quad_w[ip0 + k] * dz
 
-    # hourglass: gamma = h - (h.x) B1 - (h.y) B2, h = (1, -1, 1, -1)
-    hv = vec4(1.0, -1.0, 1.0, -1.0)
-    hx = wp.dot(hv, X)
-    hy = wp.dot(hv, Y)
-    gam = hv - hx * B1 - hy * B2
-    bb = wp.dot(B1, B1) + wp.dot(B2, B2)
-    qm = part_hg_coef[part]
-    if tri:
-        qm = 0.0
-    c = wp.sqrt(E / (rho * (1.0 - nu * nu)))
-    lmax = wp.max(wp.max(wp.length(p1 - p0), wp.length(p2 - p1)), wp.max(wp.length(p3 - p2), wp.length(p0 - p3)))
-    Ls = A / lmax
-    km = qm * E * t * A * bb / 8.0
-    kw = qm * kappa * G * t * t * t * bb / 12.0
-    kb = qm * E * t * t * t * A * bb / 192.0
-    qd = vec5(wp.dot(gam, VX), wp.dot(gam, VY), wp.dot(gam, VZ), wp.dot(gam, WX), wp.dot(gam, WY))
-    kk = vec5(km, km, kw, kb, kb)
-    Hq = sh_hg[e]
-    Qh = vec5()
-    dHG = float(0.0)
-    stiff = part_hg_type[part] > 3
-    tau = Ls / c
-    for j in range(5):
-        if stiff:
-            q_old = Hq[j]
-            Hq[j] = q_old + kk[j] * qd[j] * h
-            Qh[j] = Hq[j]
-            dHG += 0.5 * (q_old + Hq[j]) * qd[j] * h
-        else:
-            Qh[j] = kk[j] * tau * qd[j]
-            dHG += 0.5 * (Hq[j] + Qh[j]) * qd[j] * h
-            Hq[j] = Qh[j]
-
+    e1, e2, e3, X, Y, Z, A, B1, B2 = shell_frame(p0, p1, p2, p3)  # again (see above)
     # nodal forces / moments from the power A (N:d + M:kappa + Q:gamma), back to the nodes
     FX = vec4()
     FY = vec4()
@@ -315,7 +326,6 @@ def shell_bt_forces(
         wp.atomic_add(f, n, fg)
         wp.atomic_add(moment, n, mg)
 
-    sh_hg[e] = Hq
     # on the mid-step area of de (A^n overcounts a prestressed membrane by sigma:de dA/2 each cycle)
     sh_ie[e] = sh_ie[e] + wp.float64(Am * dE)
     sh_hge[e] = sh_hge[e] + wp.float64(dHG)
@@ -323,7 +333,3 @@ def shell_bt_forces(
         sh_thick[e] = t * (1.0 + dzz)
     if fail_any != 0:
         sh_failed[e] = 1
-    # LS-DYNA shell dt: L_s / c, L_s = A / longest side, c = sqrt(E / (rho (1 - nu^2))); with
-    # stiffness damping (damping ratio z = beta c / L_s of the highest mode) times sqrt(1 + z^2) - z
-    zd = beta * c / Ls
-    elem_dt[dt_offset + e] = Ls / c * (wp.sqrt(1.0 + zd * zd) - zd)
