@@ -165,31 +165,21 @@ def contact_candidates(grids: wp.array(dtype=wp.uint64), class_radius: wp.array(
     cand_count[i] = c
 
 
-@wp.kernel
-def contact_nodes_to_segments(
-    cand: wp.array2d(dtype=int),
-    cand_count: wp.array(dtype=int),
-    grids: wp.array(dtype=wp.uint64),
-    class_radius: wp.array(dtype=float),
-    class_start: wp.array(dtype=int),
-    origin: wp.vec3d,
-    seg_reach: wp.array(dtype=float),
-    centroid: wp.array(dtype=wp.vec3),
-    slave_nodes: wp.array(dtype=int),
-    slave_half_thick: wp.array(dtype=float),
+@wp.func
+def contact_response(
+    i: int,
+    n: int,
+    best: int,
+    best_pen: float,
+    best_nrm: wp.vec3,
+    best_w: wp.vec4,
     seg_nodes: wp.array2d(dtype=int),
-    seg_half_thick: wp.array(dtype=float),
-    seg_two_sided: wp.array(dtype=int),
-    seg_elem: wp.array(dtype=int),
     seg_k: wp.array(dtype=float),
     slave_k: wp.array(dtype=float),
-    hex_failed: wp.array(dtype=int),
-    sh_failed: wp.array(dtype=int),
     mass: wp.array(dtype=float),
     bc_mask: wp.array(dtype=int),
-    x: wp.array(dtype=wp.vec3d),
     v: wp.array(dtype=wp.vec3d),
-    dt: wp.array(dtype=float),
+    h: float,
     soft: int,
     sofscl: float,
     fs: float,
@@ -202,48 +192,10 @@ def contact_nodes_to_segments(
     slave_force: wp.array(dtype=wp.vec3),
     init_pen: wp.array(dtype=float),
 ):
-    """Penalty force on each slave node from its nearest penetrated segment. IGNORE = 1: the
-    penetration a node starts with (init_pen < 0: not yet measured) is tolerated and shrinks as the
-    node backs out; only penetration beyond it is pushed back (LS-DYNA *CONTACT card C IGNORE)."""
-    i = wp.tid()
-    n = slave_nodes[i]
-    slave_force[i] = wp.vec3()
-    h = dt[1]
-    ms = mass[n]
-    if h <= 0.0 or ms <= 0.0:
-        return
-    xn = x[n]
-    best = int(-1)
-    best_pen = float(0.0)
-    best_nrm = wp.vec3()
-    best_w = wp.vec4()
-    hs = slave_half_thick[i]
-    nc = cand_count[i]
-    for j in range(wp.max(nc, 0)):
-        s = cand[i, j]
-        pen, dirn, wv = segment_penetration(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem, hex_failed,
-                                            sh_failed, x)
-        if pen > best_pen:
-            best = s
-            best_pen = pen
-            best_nrm = dirn
-            best_w = wv
-    if nc < 0:  # more candidates than the list holds: walk the grids for this node
-        p = wp.vec3(xn - origin)
-        for k in range(grids.shape[0]):
-            r = class_radius[k] + hs
-            q = wp.hash_grid_query(grids[k], p, r)
-            l = int(0)
-            while wp.hash_grid_query_next(q, l):
-                s = class_start[k] + l
-                if within_reach(n, s, p, hs, seg_nodes, seg_reach, centroid):
-                    pen, dirn, wv = segment_penetration(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem,
-                                                        hex_failed, sh_failed, x)
-                    if pen > best_pen:
-                        best = s
-                        best_pen = pen
-                        best_nrm = dirn
-                        best_w = wv
+    # penalty force of slave node n (slave index i) against its nearest penetrated segment best,
+    # shared by the segment's nodes with the closest point's weights. IGNORE = 1: the penetration
+    # a node starts with (init_pen < 0: not yet measured) is tolerated and shrinks as the node
+    # backs out; only penetration beyond it is pushed back (LS-DYNA *CONTACT card C IGNORE).
     if ignore != 0:
         if init_pen[i] < 0.0:
             init_pen[i] = best_pen
@@ -255,6 +207,7 @@ def contact_nodes_to_segments(
     if best < 0:
         return
     # penalty stiffness: SOFT = 1 from the masses and the time step, SOFT = 0 from the bulk modulus
+    ms = mass[n]
     mm = float(0.0)
     fixed = int(0)
     vm = wp.vec3d()
@@ -290,3 +243,136 @@ def contact_nodes_to_segments(
             wp.atomic_sub(f, seg_nodes[best, k], best_w[k] * F)
             wp.atomic_sub(fc, seg_nodes[best, k], best_w[k] * F)
     slave_force[i] = F
+
+
+@wp.kernel
+def contact_nodes_to_segments(
+    cand: wp.array2d(dtype=int),
+    cand_count: wp.array(dtype=int),
+    slave_nodes: wp.array(dtype=int),
+    slave_half_thick: wp.array(dtype=float),
+    seg_nodes: wp.array2d(dtype=int),
+    seg_half_thick: wp.array(dtype=float),
+    seg_two_sided: wp.array(dtype=int),
+    seg_elem: wp.array(dtype=int),
+    seg_k: wp.array(dtype=float),
+    slave_k: wp.array(dtype=float),
+    hex_failed: wp.array(dtype=int),
+    sh_failed: wp.array(dtype=int),
+    mass: wp.array(dtype=float),
+    bc_mask: wp.array(dtype=int),
+    x: wp.array(dtype=wp.vec3d),
+    v: wp.array(dtype=wp.vec3d),
+    dt: wp.array(dtype=float),
+    soft: int,
+    sofscl: float,
+    fs: float,
+    fd: float,
+    dc: float,
+    vdc: float,
+    ignore: int,
+    f: wp.array(dtype=wp.vec3),
+    fc: wp.array(dtype=wp.vec3),
+    slave_force: wp.array(dtype=wp.vec3),
+    init_pen: wp.array(dtype=float),
+):
+    """Penalty force on each slave node from its nearest penetrated candidate segment (the broad
+    phase's list; a node whose list overflowed is left to contact_overflow_nodes)."""
+    i = wp.tid()
+    nc = cand_count[i]
+    if nc < 0:
+        return
+    n = slave_nodes[i]
+    slave_force[i] = wp.vec3()
+    h = dt[1]
+    if h <= 0.0 or mass[n] <= 0.0:
+        return
+    xn = x[n]
+    best = int(-1)
+    best_pen = float(0.0)
+    best_nrm = wp.vec3()
+    best_w = wp.vec4()
+    hs = slave_half_thick[i]
+    for j in range(nc):
+        s = cand[i, j]
+        pen, dirn, wv = segment_penetration(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem, hex_failed,
+                                            sh_failed, x)
+        if pen > best_pen:
+            best = s
+            best_pen = pen
+            best_nrm = dirn
+            best_w = wv
+    contact_response(i, n, best, best_pen, best_nrm, best_w, seg_nodes, seg_k, slave_k, mass, bc_mask, v, h,
+                     soft, sofscl, fs, fd, dc, vdc, ignore, f, fc, slave_force, init_pen)
+
+
+@wp.kernel
+def contact_overflow_nodes(
+    cand_count: wp.array(dtype=int),
+    grids: wp.array(dtype=wp.uint64),
+    class_radius: wp.array(dtype=float),
+    class_start: wp.array(dtype=int),
+    origin: wp.vec3d,
+    seg_reach: wp.array(dtype=float),
+    centroid: wp.array(dtype=wp.vec3),
+    slave_nodes: wp.array(dtype=int),
+    slave_half_thick: wp.array(dtype=float),
+    seg_nodes: wp.array2d(dtype=int),
+    seg_half_thick: wp.array(dtype=float),
+    seg_two_sided: wp.array(dtype=int),
+    seg_elem: wp.array(dtype=int),
+    seg_k: wp.array(dtype=float),
+    slave_k: wp.array(dtype=float),
+    hex_failed: wp.array(dtype=int),
+    sh_failed: wp.array(dtype=int),
+    mass: wp.array(dtype=float),
+    bc_mask: wp.array(dtype=int),
+    x: wp.array(dtype=wp.vec3d),
+    v: wp.array(dtype=wp.vec3d),
+    dt: wp.array(dtype=float),
+    soft: int,
+    sofscl: float,
+    fs: float,
+    fd: float,
+    dc: float,
+    vdc: float,
+    ignore: int,
+    f: wp.array(dtype=wp.vec3),
+    fc: wp.array(dtype=wp.vec3),
+    slave_force: wp.array(dtype=wp.vec3),
+    init_pen: wp.array(dtype=float),
+):
+    """The same force for the slave nodes whose candidate list overflowed at the last rebuild
+    (cand_count -1): their segments come from walking the hash grids every cycle. A kernel of its
+    own, so that the common path keeps its registers (96 against 124 with the walk inlined)."""
+    i = wp.tid()
+    if cand_count[i] >= 0:
+        return
+    n = slave_nodes[i]
+    slave_force[i] = wp.vec3()
+    h = dt[1]
+    if h <= 0.0 or mass[n] <= 0.0:
+        return
+    xn = x[n]
+    best = int(-1)
+    best_pen = float(0.0)
+    best_nrm = wp.vec3()
+    best_w = wp.vec4()
+    hs = slave_half_thick[i]
+    p = wp.vec3(xn - origin)
+    for k in range(grids.shape[0]):
+        r = class_radius[k] + hs
+        q = wp.hash_grid_query(grids[k], p, r)
+        l = int(0)
+        while wp.hash_grid_query_next(q, l):
+            s = class_start[k] + l
+            if within_reach(n, s, p, hs, seg_nodes, seg_reach, centroid):
+                pen, dirn, wv = segment_penetration(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem,
+                                                    hex_failed, sh_failed, x)
+                if pen > best_pen:
+                    best = s
+                    best_pen = pen
+                    best_nrm = dirn
+                    best_w = wv
+    contact_response(i, n, best, best_pen, best_nrm, best_w, seg_nodes, seg_k, slave_k, mass, bc_mask, v, h,
+                     soft, sofscl, fs, fd, dc, vdc, ignore, f, fc, slave_force, init_pen)
