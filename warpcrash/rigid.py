@@ -122,9 +122,10 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
         for e in range(len(hex_nodes)):
             if pidx_body[hex_part[e]] >= 0:
                 vol[hex_part[e]] += sum(w for _, w in _hex_points(xyz[hex_nodes[e]], 1.0))
-        for e in range(len(sh_nodes)):
-            if pidx_body[sh_part[e]] >= 0:
-                vol[sh_part[e]] += sum(w for _, w, _ in _shell_points(xyz[sh_nodes[e]], sh_t[e], 1.0))
+        rs = np.nonzero(pidx_body[sh_part] >= 0)[0] if len(sh_nodes) else np.zeros(0, np.int64)
+        if len(rs):
+            _, w, _ = _shell_points(xyz[sh_nodes[rs]], sh_t[rs], np.ones(len(rs)))
+            np.add.at(vol, sh_part[rs], w.sum(axis=1))
         for e in range(len(bm_nodes)):
             if pidx_body[bm_part[e]] >= 0:
                 vol[bm_part[e]] += part_area[bm_part[e]] * np.linalg.norm(xyz[bm_nodes[e, 1]] - xyz[bm_nodes[e, 0]])
@@ -148,17 +149,25 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
         m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], w, np.array([p for p, _ in pw]))
         rigid_elem_mass[hex_nodes[e]] += w.sum() / 8.0 / rho_scale.get(int(hex_part[e]), 1.0)
     # shells: 2x2 points of the bilinear surface, thickness term
-    for e in np.nonzero(pidx_body[sh_part] >= 0)[0] if len(sh_nodes) else []:
-        bi = pidx_body[sh_part[e]]
-        claim(sh_nodes[e], bi, f"*MAT_RIGID part {int(part_ids[sh_part[e]])}")
-        t = sh_t[e]
-        pw = _shell_points(xyz[sh_nodes[e]], t, rho_of(sh_part[e]))
-        w = np.array([q for _, q, _ in pw])
-        m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], w, np.array([p for p, _, _ in pw]))
-        for _, wk, nk in pw:
-            Ipar[bi] += wk * t * t / 12.0 * (np.eye(3) - np.outer(nk, nk))
-        uniq = np.unique(sh_nodes[e])
-        rigid_elem_mass[uniq] += w.sum() / len(uniq) / rho_scale.get(int(sh_part[e]), 1.0)
+    # (all shells of a rigid part at once)
+    rs = np.nonzero(pidx_body[sh_part] >= 0)[0] if len(sh_nodes) else np.zeros(0, np.int64)
+    for pi in np.unique(sh_part[rs]):
+        es = rs[sh_part[rs] == pi]
+        bi = pidx_body[pi]
+        conn = sh_nodes[es]
+        claim(np.unique(conn), bi, f"*MAT_RIGID part {int(part_ids[pi])}")
+        t = sh_t[es]
+        pts, w, nrm = _shell_points(xyz[conn], t, np.full(len(es), rho_of(pi)))
+        m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], w.reshape(-1), pts.reshape(-1, 3))
+        wt = (w * (t * t / 12.0)[:, None]).reshape(-1)
+        nn_ = nrm.reshape(-1, 3)
+        Ipar[bi] += wt.sum() * np.eye(3) - np.einsum("k,ki,kj->ij", wt, nn_, nn_)
+        # the element's mass over its distinct nodes (a triangle's repeated node counts once)
+        first = np.ones(conn.shape, bool)
+        for k in range(1, 4):
+            first[:, k] = np.all(conn[:, :k] != conn[:, k:k + 1], axis=1)
+        share = w.sum(axis=1) / first.sum(axis=1) / rho_scale.get(int(pi), 1.0)
+        np.add.at(rigid_elem_mass, conn[first], np.broadcast_to(share[:, None], conn.shape)[first])
     # beams: 2 points along the axis
     for e in np.nonzero(pidx_body[bm_part] >= 0)[0] if len(bm_nodes) else []:
         bi = pidx_body[bm_part[e]]
@@ -257,16 +266,20 @@ def _hex_points(P, rho):
 
 
 def _shell_points(P, t, rho):
-    """(point, mass weight, unit normal) at the 2x2 points of a bilinear shell of thickness t."""
-    out = []
+    """Points (n, 4, 3), mass weights (n, 4) and unit normals (n, 4, 3) at the 2x2 points of the
+    bilinear shells P (n, 4, 3) of thicknesses t (n,) and densities rho (n,)."""
+    pts, w, nrm = [], [], []
     for a in G2:
         for bb in G2:
             N = 0.25 * np.array([(1 - a) * (1 - bb), (1 + a) * (1 - bb), (1 + a) * (1 + bb), (1 - a) * (1 + bb)])
             dNa = 0.25 * np.array([-(1 - bb), (1 - bb), (1 + bb), -(1 + bb)])
             dNb = 0.25 * np.array([-(1 - a), -(1 + a), (1 + a), (1 - a)])
-            cr = np.cross(dNa @ P, dNb @ P)
-            out.append((N @ P, rho * t * np.linalg.norm(cr), cr / max(np.linalg.norm(cr), 1e-300)))
-    return out
+            cr = np.cross(np.einsum("a,nai->ni", dNa, P), np.einsum("a,nai->ni", dNb, P))
+            ln = np.linalg.norm(cr, axis=1)
+            pts.append(np.einsum("a,nai->ni", N, P))
+            w.append(rho * t * ln)
+            nrm.append(cr / np.maximum(ln, 1e-300)[:, None])
+    return np.stack(pts, axis=1), np.stack(w, axis=1), np.stack(nrm, axis=1)
 
 
 def _hex_shape(a, b, c):
