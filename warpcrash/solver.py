@@ -32,7 +32,8 @@ from .kernels.time_step import DT_BLOCK, DT_CHUNK, dt_block_min, dt_finalize
 from .model import Model, State
 
 CONTACT_REBUILD_CYCLES = 10  # broad-phase rebuild interval (the reach covers the motion meanwhile)
-CONTACT_CANDIDATES = 64  # segments kept per slave node at a rebuild (more: counted in contact_overflow)
+CONTACT_CANDIDATES = 96  # segments kept per slave node at a rebuild (more: counted in contact_overflow;
+# the fine truck at rest has up to 75, the 99th percentile 45)
 
 
 class ExplicitSolver:
