@@ -17,7 +17,8 @@ from .common import block_sum_vec3d
 wp.set_module_options({"enable_backward": False})
 
 WALL_BLOCK = 256  # threads per block of the moving-wall force sums (launch_tiled)
-WALL_CHUNK = 16 * WALL_BLOCK  # nodes per block of the first sum
+WALL_CHUNK = 4 * WALL_BLOCK  # nodes per block of the first sum (H100: 16 per lane, 49 blocks for 200k
+# nodes, took 13.5 us: dependent loads in too few blocks)
 
 WALL_PLANE = 0
 WALL_CYLINDER = 1
