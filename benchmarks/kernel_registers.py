@@ -22,6 +22,8 @@ import tempfile
 import warp as wp
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from bench_kernel_variants import load_variant  # noqa: E402  (a kernel module from another source)
 MODULES = ["solid_hex", "shell_bt", "beam", "discrete", "pressure", "contact", "constraints", "time_step",
            "rigid_body", "nodes", "rigid_wall"]
 EIATTR_REGCOUNT = 0x2F
@@ -85,18 +87,6 @@ def occupancy(regs: int, block: int) -> float:
     return blocks * warps_per_block / (THREADS_PER_SM // 32)
 
 
-def load_source(name: str, path: str):
-    text = open(path).read().replace("from .", "from warpcrash.kernels.")
-    d = tempfile.mkdtemp()
-    p = os.path.join(d, name + ".py")
-    with open(p, "w") as fh:
-        fh.write(text)
-    spec = importlib.util.spec_from_file_location(name, p)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--arch", type=int, default=90)
@@ -108,7 +98,7 @@ def main():
     mods = [(n, importlib.import_module("warpcrash.kernels." + n)) for n in a.modules.split(",") if n]
     for spec in a.extra:
         name, path = spec.split("=", 1)
-        mods.append((name, load_source("extra_" + name, path)))
+        mods.append((name, load_variant("extra_" + name, open(path).read())))
     print(f"sm_{a.arch}, block {a.block}: registers per thread and occupancy (resident warps / 64)")
     print(f"{'module':>14} {'kernel':>34} {'regs':>5} {'occupancy':>9}")
     with tempfile.TemporaryDirectory() as d:
