@@ -10,8 +10,8 @@
 #   tube200 bench_cycle.py, the 200k tube with contact, per-kernel times
 #   variants bench_kernel_variants.py, 1M shells: block sizes, register caps (+ $VEXTRA: --extra N=F)
 #   regs    kernel_registers.py (registers per thread, as compiled there)
-#   tstart  truck_start.py: the fine linear track's first 3 ms on cuda (with and without self
-#           contact), per-part energies and failed welds to compare with the CPU's
+#   tstart  truck_start.py: the fine linear track's first 3 ms on cuda (as is, without self
+#           contact, without graphs), per-part energies and failed welds to compare with the CPU's
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=20), results in $OUT/lt
 #   idle    the fine-mesh idle run, results in $OUT/idle
 # Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).
@@ -39,7 +39,8 @@ for st in "$@"; do
               --only "base,block 256,block 64,maxreg 168/128,maxreg 128/256,maxreg 128/128,maxreg 96/128,${VONLY:-}" ${VEXTRA:-} ;;
     regs)   timeout 120 python3 benchmarks/kernel_registers.py ;;
     tstart) timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 &&
-            timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 --no-self-contact ;;
+            timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 --no-self-contact &&
+            timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 --no-graph ;;
     lt|idle) sc=$st; [ $st = lt ] && sc=linear_track
             T=T_$st; WARPCRASH_TRUCK_H=20 timeout ${!T:-540} python3 -m warpcrash.cli run scenarios/$sc.py \
               --device cuda --out "$OUT/$st" && python3 -m warpcrash.vehicles.checks $sc "$OUT/$st" --h 20 ;;

@@ -3,7 +3,7 @@ hourglass energy, eroded energy and failed spotwelds, to compare a GPU run with 
 consistency check, not a timing). Session 8 found the frame rails (part 4) blowing up within
 2.3 ms on an H100 while the CPU stays calm (docs/TRUCK.md, Session 8).
 
-    python benchmarks/truck_start.py [--device cuda] [--end 3.0] [--h 20] [--no-self-contact]
+    python benchmarks/truck_start.py [--device cuda] [--end 3.0] [--h 20] [--no-self-contact] [--no-graph]
 """
 from __future__ import annotations
 
@@ -24,6 +24,7 @@ def main():
     ap.add_argument("--end", type=float, default=3.0, help="simulated time [ms]")
     ap.add_argument("--h", type=float, default=20.0, help="element size [mm]")
     ap.add_argument("--no-self-contact", action="store_true")
+    ap.add_argument("--no-graph", action="store_true", help="plain launches instead of captured graphs")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     import warp as wp
@@ -38,8 +39,9 @@ def main():
     b.controls.glstat_dt = a.end / 10.0
     model = b.finalize(a.device)
     out = a.out or tempfile.mkdtemp()
-    r = wc.simulate(model, out)
-    print(f"device {a.device}, h {a.h}, self contact {not a.no_self_contact}: {r.summary['cycles']} cycles, "
+    r = wc.simulate(model, out, use_graph=not a.no_graph)
+    print(f"device {a.device}, h {a.h}, self contact {not a.no_self_contact}, graphs {not a.no_graph}: "
+          f"{r.summary['cycles']} cycles, "
           f"{r.summary['termination']}")
     names, g = read_csv(os.path.join(out, "glstat.csv"))
     col = {n.split("[")[0]: k for k, n in enumerate(names)}
