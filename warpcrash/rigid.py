@@ -115,6 +115,10 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
     def rho_nominal(pi):
         return b.materials[b.parts[int(part_ids[pi])].mid].params["ro"]
 
+    # rigid shells: their 2x2 points, unit-density weights and normals, once for the volumes and the bodies
+    rs = np.nonzero(pidx_body[sh_part] >= 0)[0] if len(sh_nodes) else np.zeros(0, np.int64)
+    rs_pts, rs_w1, rs_nrm = _shell_points(xyz[sh_nodes[rs]].reshape(-1, 4, 3), sh_t[rs], np.ones(len(rs)))
+
     # target part masses (density scaled): the part's volume first
     rho_scale = {}
     if b.rigid_mass_targets:
@@ -122,10 +126,7 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
         for e in range(len(hex_nodes)):
             if pidx_body[hex_part[e]] >= 0:
                 vol[hex_part[e]] += sum(w for _, w in _hex_points(xyz[hex_nodes[e]], 1.0))
-        rs = np.nonzero(pidx_body[sh_part] >= 0)[0] if len(sh_nodes) else np.zeros(0, np.int64)
-        if len(rs):
-            _, w, _ = _shell_points(xyz[sh_nodes[rs]], sh_t[rs], np.ones(len(rs)))
-            np.add.at(vol, sh_part[rs], w.sum(axis=1))
+        np.add.at(vol, sh_part[rs], rs_w1.sum(axis=1))
         for e in range(len(bm_nodes)):
             if pidx_body[bm_part[e]] >= 0:
                 vol[bm_part[e]] += part_area[bm_part[e]] * np.linalg.norm(xyz[bm_nodes[e, 1]] - xyz[bm_nodes[e, 0]])
@@ -150,14 +151,14 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
         rigid_elem_mass[hex_nodes[e]] += w.sum() / 8.0 / rho_scale.get(int(hex_part[e]), 1.0)
     # shells: 2x2 points of the bilinear surface, thickness term
     # (all shells of a rigid part at once)
-    rs = np.nonzero(pidx_body[sh_part] >= 0)[0] if len(sh_nodes) else np.zeros(0, np.int64)
     for pi in np.unique(sh_part[rs]):
-        es = rs[sh_part[rs] == pi]
+        sel = sh_part[rs] == pi
+        es = rs[sel]
         bi = pidx_body[pi]
         conn = sh_nodes[es]
         claim(np.unique(conn), bi, f"*MAT_RIGID part {int(part_ids[pi])}")
         t = sh_t[es]
-        pts, w, nrm = _shell_points(xyz[conn], t, np.full(len(es), rho_of(pi)))
+        pts, w, nrm = rs_pts[sel], rs_w1[sel] * rho_of(pi), rs_nrm[sel]
         m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], w.reshape(-1), pts.reshape(-1, 3))
         wt = (w * (t * t / 12.0)[:, None]).reshape(-1)
         nn_ = nrm.reshape(-1, 3)

@@ -20,7 +20,7 @@ import warp as wp
 
 from .kernels.beam import beam_forces
 from .kernels.constraints import joint_pair_forces, joint_stiffness_torques, spotweld_forces
-from .kernels.contact import contact_candidates, contact_nodes_to_segments, contact_overflow_nodes, segment_centroids
+from .kernels.contact import CONTACT_BLOCK, contact_candidates, contact_nodes_to_segments, contact_overflow_nodes, segment_centroids
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import SHELL_BLOCK, shell_bt_forces
 from .kernels.nodes import node_update
@@ -152,9 +152,8 @@ class ExplicitSolver:
                       c.seg_k, c.slave_k, s.failed, s.sh_failed, m.mass, m.bc_mask, s.x, s.v, s.dt,
                       int(c.soft), float(c.sofscl), float(c.friction), float(c.fd), float(c.dc), float(c.vdc), int(c.ignore)]
             outputs = [s.f, s.fc, s.contact_force[k], s.contact_init_pen[k]]
-            # blocks of 128: at 96 registers per thread an SM holds 20 warps of them, 16 in blocks of 256
             wp.launch(contact_nodes_to_segments, c.slave_nodes.shape[0], inputs=[cand, count] + common, outputs=outputs,
-                      block_dim=128, device=m.device)
+                      block_dim=CONTACT_BLOCK, device=m.device)
             # the nodes whose candidate list overflowed at the last rebuild (none: every thread returns at once)
             wp.launch(contact_overflow_nodes, c.slave_nodes.shape[0],
                       inputs=[count, ids, radii, starts, wp.vec3d(*c.origin), c.seg_reach, self._centroids[k]] + common,

@@ -16,6 +16,9 @@ import warp as wp
 
 wp.set_module_options({"enable_backward": False})
 
+CONTACT_BLOCK = 128  # threads per block of contact_nodes_to_segments: at 90 registers per thread
+# (sm_90) an SM holds 20 warps of them, 16 in blocks of 256
+
 
 @wp.func
 def closest_on_triangle(p: wp.vec3, a: wp.vec3, b: wp.vec3, c: wp.vec3):
@@ -166,6 +169,19 @@ def contact_candidates(grids: wp.array(dtype=wp.uint64), class_radius: wp.array(
 
 
 @wp.func
+def nearer_segment(s: int, xn: wp.vec3d, hs: float, seg_nodes: wp.array2d(dtype=int),
+                   seg_half_thick: wp.array(dtype=float), seg_two_sided: wp.array(dtype=int),
+                   seg_elem: wp.array(dtype=int), hex_failed: wp.array(dtype=int), sh_failed: wp.array(dtype=int),
+                   x: wp.array(dtype=wp.vec3d), best: int, best_pen: float, best_nrm: wp.vec3, best_w: wp.vec4):
+    # the deeper of the best segment so far and segment s (the first of equals stays)
+    pen, dirn, wv = segment_penetration(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem, hex_failed,
+                                        sh_failed, x)
+    if pen > best_pen:
+        return s, pen, dirn, wv
+    return best, best_pen, best_nrm, best_w
+
+
+@wp.func
 def contact_response(
     i: int,
     n: int,
@@ -295,13 +311,8 @@ def contact_nodes_to_segments(
     hs = slave_half_thick[i]
     for j in range(nc):
         s = cand[i, j]
-        pen, dirn, wv = segment_penetration(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem, hex_failed,
-                                            sh_failed, x)
-        if pen > best_pen:
-            best = s
-            best_pen = pen
-            best_nrm = dirn
-            best_w = wv
+        best, best_pen, best_nrm, best_w = nearer_segment(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem,
+                                                          hex_failed, sh_failed, x, best, best_pen, best_nrm, best_w)
     contact_response(i, n, best, best_pen, best_nrm, best_w, seg_nodes, seg_k, slave_k, mass, bc_mask, v, h,
                      soft, sofscl, fs, fd, dc, vdc, ignore, f, fc, slave_force, init_pen)
 
@@ -344,7 +355,7 @@ def contact_overflow_nodes(
 ):
     """The same force for the slave nodes whose candidate list overflowed at the last rebuild
     (cand_count -1): their segments come from walking the hash grids every cycle. A kernel of its
-    own, so that the common path keeps its registers (96 against 124 with the walk inlined)."""
+    own, so that the common path keeps its registers (90 against 124 with the walk inlined)."""
     i = wp.tid()
     if cand_count[i] >= 0:
         return
@@ -367,12 +378,8 @@ def contact_overflow_nodes(
         while wp.hash_grid_query_next(q, l):
             s = class_start[k] + l
             if within_reach(n, s, p, hs, seg_nodes, seg_reach, centroid):
-                pen, dirn, wv = segment_penetration(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem,
-                                                    hex_failed, sh_failed, x)
-                if pen > best_pen:
-                    best = s
-                    best_pen = pen
-                    best_nrm = dirn
-                    best_w = wv
+                best, best_pen, best_nrm, best_w = nearer_segment(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided,
+                                                                  seg_elem, hex_failed, sh_failed, x, best, best_pen,
+                                                                  best_nrm, best_w)
     contact_response(i, n, best, best_pen, best_nrm, best_w, seg_nodes, seg_k, slave_k, mass, bc_mask, v, h,
                      soft, sofscl, fs, fd, dc, vdc, ignore, f, fc, slave_force, init_pen)
