@@ -12,6 +12,9 @@
 #   regs    kernel_registers.py (registers per thread, as compiled there)
 #   tstart  truck_start.py: the fine linear track's first 3 ms on cuda (as is, without self
 #           contact, without graphs), per-part energies and failed welds to compare with the CPU's
+#   diverge truck_diverge.py: one cycle on cuda from each CPU state in diag/ (state_K.npz), then
+#           the fine linear track's first 1000 cycles with and without graphs, nodal states
+#           at checkpoints to compare with the CPU's
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=20), results in $OUT/lt
 #   idle    the fine-mesh idle run, results in $OUT/idle
 # Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).
@@ -41,6 +44,9 @@ for st in "$@"; do
     tstart) timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 &&
             timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 --no-self-contact &&
             timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 --no-graph ;;
+    diverge) for f in diag/state_*[0-9].npz; do [ -f "$f" ] && timeout 200 python3 benchmarks/truck_diverge.py --restart "$f" --device cuda; done;
+            timeout ${T_diverge:-300} python3 benchmarks/truck_diverge.py --device cuda --out "$OUT" &&
+            timeout ${T_diverge:-300} python3 benchmarks/truck_diverge.py --device cuda --out "$OUT" --no-graph ;;
     lt|idle) sc=$st; [ $st = lt ] && sc=linear_track
             T=T_$st; WARPCRASH_TRUCK_H=20 timeout ${!T:-540} python3 -m warpcrash.cli run scenarios/$sc.py \
               --device cuda --out "$OUT/$st" && python3 -m warpcrash.vehicles.checks $sc "$OUT/$st" --h 20 ;;
