@@ -4,7 +4,7 @@
 #   checks  benchmarks/gpu_checks.py (tube crush, run-to-run agreement)
 #   bench   benchmarks/bench_cycle.py hex/shell 10k..2M and the tube with contact
 #   fine    the tube crush with a 1.25 mm mesh (mesh convergence, too slow for the CPU)
-#   gtests  the rigid-body and capture tests on cuda:0 (the tiled reductions' GPU path)
+#   gtests  the rigid-body, capture and contact tests on cuda:0 (tiled reductions, broad-phase replay)
 #   truck   bench_cycle.py, the fine truck (h 20 mm), per-kernel times
 #   shell   bench_cycle.py, the 1M-shell plate, per-kernel times
 #   tube200 bench_cycle.py, the 200k tube with contact, per-kernel times
@@ -14,7 +14,7 @@
 #           contact, without graphs), per-part energies and failed welds to compare with the CPU's
 #   diverge truck_diverge.py: one cycle on cuda from each CPU state in diag/ (state_K.npz), then
 #           the fine linear track's first 1000 cycles with and without graphs, nodal states
-#           at checkpoints to compare with the CPU's
+#           at checkpoints, compared there with diag/diverge_cpu.npz (the CPU's, where carried)
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=20), results in $OUT/lt
 #   idle    the fine-mesh idle run, results in $OUT/idle
 # Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).
@@ -34,7 +34,7 @@ for st in "$@"; do
     tube)   timeout 420 python3 benchmarks/bench_cycle.py --kinds tube --sizes 20000,200000 --precrush 0.5 ;;
     fine)   timeout 500 python3 benchmarks/gpu_checks.py --device cuda --h 1.25 --repeat-end 0.5 ;;
     gtests) WARPCRASH_TEST_DEVICE=cuda:0 timeout ${T_gtests:-200} python3 -m pytest -q -p no:cacheprovider \
-              tests/test_rigid.py tests/test_capture.py ;;
+              tests/test_rigid.py tests/test_capture.py tests/test_contact.py ;;
     truck)  timeout ${T_truck:-200} python3 benchmarks/bench_cycle.py --kinds truck --sizes 135000 --kernels ;;
     shell)  timeout ${T_shell:-200} python3 benchmarks/bench_cycle.py --kinds shell --sizes 1000000 --kernels ;;
     tube200) timeout ${T_tube200:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --kernels ;;
@@ -46,7 +46,9 @@ for st in "$@"; do
             timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 --no-graph ;;
     diverge) for f in diag/state_*[0-9].npz; do [ -f "$f" ] && timeout 200 python3 benchmarks/truck_diverge.py --restart "$f" --device cuda; done;
             timeout ${T_diverge:-300} python3 benchmarks/truck_diverge.py --device cuda --out "$OUT" &&
-            timeout ${T_diverge:-300} python3 benchmarks/truck_diverge.py --device cuda --out "$OUT" --no-graph ;;
+            timeout ${T_diverge:-300} python3 benchmarks/truck_diverge.py --device cuda --out "$OUT" --no-graph &&
+            for f in diag/diverge_cpu.npz; do [ -f "$f" ] && python3 benchmarks/truck_diverge.py --compare "$OUT/diverge_cuda.npz" "$f" &&
+            python3 benchmarks/truck_diverge.py --compare "$OUT/diverge_cuda_nograph.npz" "$f"; done; rm -f "$OUT"/diverge_*.npz ;;
     lt|idle) sc=$st; [ $st = lt ] && sc=linear_track
             T=T_$st; WARPCRASH_TRUCK_H=20 timeout ${!T:-540} python3 -m warpcrash.cli run scenarios/$sc.py \
               --device cuda --out "$OUT/$st" && python3 -m warpcrash.vehicles.checks $sc "$OUT/$st" --h 20 ;;

@@ -384,3 +384,65 @@ def test_size_classes_keep_the_reach_of_fine_segments_short(device):
     zmin = []
     run_sampled(model, 0.6, every=5, sample=lambda s, t: zmin.append(s.x.numpy()[ifine, 2].min()))
     assert min(zmin) > 0.0
+
+
+def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device):
+    """The broad-phase grid against brute force: four plates of three segment sizes (2, 5 and
+    40 mm: three size classes, so three grids), one of them 1.5 m away so that the coarse class's
+    grid (8 cells a side) wraps around. Every slave node's candidates must be exactly the segments
+    whose centroid lies within that segment's reach plus the node's offset (float32 borderline
+    cases within 1e-4 of the reach excused), once each, not its own. Then the rebuild is captured
+    as a graph, the nodes are moved (one plate 7 mm sideways, out of the first bounding box, all jittered 0.5 mm) and the graph
+    replayed: the lists must be those of the moved nodes. (A graph of several wp.HashGrid builds
+    gave every grid the last one's descriptor on CUDA: this test, run on a GPU, catches that.)"""
+    from warpcrash.solver import ExplicitSolver
+    import warp as wp
+
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+    plate(b, 1, 10, 20.0, 2.0, 1, 1)
+    plate(b, 2, 4, 20.0, 4.0, 1000, 1000)
+    plate(b, 3, 1, 40.0, 0.0, 2000, 2000)
+    far = plate(b, 4, 10, 20.0, 1.0, 3000, 3000)
+    b.add_contact(1, "single_surface", parts=[1, 2, 3, 4])
+    model = b.finalize(device)
+    c = model.contacts[0]
+    assert len(c.class_count) == 3
+    iff = np.nonzero(np.isin(model.node_ids, far.ravel()))[0]
+    solver = ExplicitSolver(model)
+    state = model.state()
+    x0 = state.x.numpy().copy()
+    x0[iff, 0] += 1500.0
+    wp.copy(state.x, wp.array(x0, dtype=wp.vec3d, device=device))
+    seg = c.seg_nodes.numpy()
+    slave = c.slave_nodes.numpy()
+    hs = c.slave_half_thick.numpy()
+    reach = c.seg_reach.numpy()
+    origin = np.asarray(c.origin)
+    cand, count = solver._cands[0]
+
+    def check(x):
+        cen = (x[seg].mean(axis=1) - origin).astype(np.float32)
+        p = (x[slave] - origin).astype(np.float32)
+        d2 = ((cen[None, :, :] - p[:, None, :]) ** 2).sum(axis=2)
+        r2 = (reach[None, :] + hs[:, None]) ** 2
+        own = (seg[None, :, :] == slave[:, None, None]).any(axis=2)
+        must = (d2 <= r2 * (1.0 - 1e-4)) & ~own
+        allowed = (d2 <= r2 * (1.0 + 1e-4)) & ~own
+        cl, cn = cand.numpy(), count.numpy()
+        assert (cn >= 0).all() and must.sum(axis=1).max() > 4
+        for i in range(len(slave)):
+            got = cl[i, :cn[i]]
+            assert len(set(got)) == len(got)
+            assert set(np.nonzero(must[i])[0]) <= set(got) <= set(np.nonzero(allowed[i])[0]), f"slave {i}"
+
+    solver.rebuild_contact(state)
+    check(x0)
+    with wp.ScopedCapture(device=device) as cap:
+        solver.rebuild_contact(state)
+    rng = np.random.default_rng(3)
+    x1 = x0 + rng.uniform(-0.5, 0.5, x0.shape)
+    x1[np.isin(model.node_ids, np.arange(1000, 1100)), 1] -= 7.0
+    wp.copy(state.x, wp.array(x1, dtype=wp.vec3d, device=device))
+    wp.capture_launch(cap.graph)
+    check(x1)

@@ -11,7 +11,8 @@ read, so it can be captured in a CUDA graph:
     walls    : wall_force_block_sum -> moving_wall_update       (moving rigid walls only)
 
 With contact, every CONTACT_REBUILD_CYCLES cycles begin with the broad-phase rebuild (segment
-centroids, one hash-grid build per size class, candidate lists), captured in the same graph.
+centroids, grid_cell_keys -> radix sort -> grid_cell_ranges, candidate lists), captured in the
+same graph.
 """
 from __future__ import annotations
 
@@ -20,7 +21,8 @@ import warp as wp
 
 from .kernels.beam import beam_forces
 from .kernels.constraints import joint_pair_forces, joint_stiffness_torques, spotweld_forces
-from .kernels.contact import CONTACT_BLOCK, contact_candidates, contact_nodes_to_segments, contact_overflow_nodes, segment_centroids
+from .kernels.contact import (CONTACT_BLOCK, SegmentGrid, contact_candidates, contact_nodes_to_segments,
+                              contact_overflow_nodes, grid_cell_keys, grid_cell_ranges, segment_centroids)
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import SHELL_BLOCK, shell_bt_forces
 from .kernels.nodes import node_update
@@ -36,6 +38,27 @@ CONTACT_CANDIDATES = 96  # segments kept per slave node at a rebuild (more: coun
 # the fine truck at rest has up to 75, the 99th percentile 45)
 
 
+def segment_grid(c, device) -> SegmentGrid:
+    """The broad-phase grid of one contact interface (its segments stored class by class): per
+    size class a cell width of the class's reach and about 8 cells per segment (8 to 128 per axis)."""
+    g = SegmentGrid()
+    ns = c.seg_nodes.shape[0]
+    dims = [int(max(8, min(128, round(n_k ** (1.0 / 3.0) * 2)))) for n_k in c.class_count]
+    cell0 = np.concatenate([[0], np.cumsum([d ** 3 for d in dims])]).astype(np.int32)
+    seg_class = np.zeros(ns, np.int32)
+    for k, (start, n_k) in enumerate(zip(c.class_start, c.class_count)):
+        seg_class[start:start + n_k] = k
+    g.class_width = wp.array(np.asarray(c.class_radius, np.float32), dtype=float, device=device)
+    g.class_dim = wp.array(np.asarray(dims, np.int32), dtype=int, device=device)
+    g.class_cell0 = wp.array(cell0[:-1], dtype=int, device=device)
+    g.seg_class = wp.array(seg_class, dtype=int, device=device)
+    g.keys = wp.zeros(2 * max(ns, 1), dtype=int, device=device)  # 2 x: the radix sort's second buffer
+    g.ids = wp.zeros(2 * max(ns, 1), dtype=int, device=device)
+    g.cell_start = wp.zeros(int(cell0[-1]), dtype=int, device=device)
+    g.cell_end = wp.zeros(int(cell0[-1]), dtype=int, device=device)
+    return g
+
+
 class ExplicitSolver:
     """Advances a State of one Model; holds only scratch arrays, no global state."""
 
@@ -45,25 +68,14 @@ class ExplicitSolver:
         self.dt_partial = wp.zeros((n + DT_CHUNK - 1) // DT_CHUNK, dtype=float, device=model.device)  # one per block
         self._graphs: dict[tuple[int, int], wp.Graph] = {}
         self._moving_walls = bool(len(model.wall_ids)) and bool((model.wall_mass.numpy() > 0.0).any())
-        self._grids = []
+        self._grids = []  # per interface: its SegmentGrid
         self._centroids = []
         self._cands = []
         self.contact_candidate_limit = CONTACT_CANDIDATES
-        self._classes = []  # per interface: (grid ids, class radii, class starts) as device arrays
         for c in model.contacts:
+            self._grids.append(segment_grid(c, model.device))
+            self._centroids.append(wp.zeros(c.seg_nodes.shape[0], dtype=wp.vec3, device=model.device))
             ns = c.slave_nodes.shape[0]
-            cen = wp.zeros(c.seg_nodes.shape[0], dtype=wp.vec3, device=model.device)
-            grids = []  # per segment size class: its hash grid, its centroids (a view) and its reach
-            for start, n_k, r_k in zip(c.class_start, c.class_count, c.class_radius):
-                dim = int(max(8, min(128, round(n_k ** (1.0 / 3.0) * 2))))
-                grid = wp.HashGrid(dim, dim, dim, device=model.device)
-                grid.reserve(max(n_k, 1))  # buffers allocated now: the rebuild is captured with the cycles
-                grids.append((grid, cen[start:start + n_k], r_k))
-            self._grids.append(grids)
-            self._classes.append((wp.array(np.array([g.id for g, _, _ in grids], np.uint64), dtype=wp.uint64, device=model.device),
-                                  wp.array(np.asarray(c.class_radius, np.float32), dtype=float, device=model.device),
-                                  wp.array(np.asarray(c.class_start, np.int32), dtype=int, device=model.device)))
-            self._centroids.append(cen)
             self._cands.append((wp.zeros((ns, self.contact_candidate_limit), dtype=int, device=model.device),
                                 wp.zeros(ns, dtype=int, device=model.device)))
         # per interface: slave nodes that had more candidates than CONTACT_CANDIDATES (summed over rebuilds)
@@ -128,17 +140,21 @@ class ExplicitSolver:
             )
 
     def rebuild_contact(self, s: State) -> None:
-        """Broad phase (between blocks of cycles): hash grids over the segment centroids, then each
-        slave node's candidate segments within the reach, which the cycles until the next rebuild test."""
+        """Broad phase (every CONTACT_REBUILD_CYCLES cycles): the segments sorted into their size
+        class's grid cells by centroid, then each slave node's candidate segments within the
+        reach, which the cycles until the next rebuild test."""
         m = self.model
-        for k, (c, grids, cen, (cand, count), (ids, radii, starts)) in enumerate(
-                zip(m.contacts, self._grids, self._centroids, self._cands, self._classes)):
-            wp.launch(segment_centroids, c.seg_nodes.shape[0], inputs=[c.seg_nodes, s.x, wp.vec3d(*c.origin)],
-                      outputs=[cen], device=m.device)
-            for grid, class_centroids, r_k in grids:
-                grid.build(class_centroids, r_k)
+        for k, (c, g, cen, (cand, count)) in enumerate(zip(m.contacts, self._grids, self._centroids, self._cands)):
+            ns = c.seg_nodes.shape[0]
+            wp.launch(segment_centroids, ns, inputs=[c.seg_nodes, s.x, wp.vec3d(*c.origin)], outputs=[cen], device=m.device)
+            wp.launch(grid_cell_keys, ns, inputs=[g, cen], device=m.device)
+            wp.utils.radix_sort_pairs(g.keys, g.ids, ns, end_bit=max(int(g.cell_start.shape[0]).bit_length(), 1))
+            g.cell_start.zero_()
+            g.cell_end.zero_()
+            wp.launch(grid_cell_ranges, ns, inputs=[g, ns], device=m.device)
             wp.launch(contact_candidates, c.slave_nodes.shape[0],
-                      inputs=[ids, radii, starts, wp.vec3d(*c.origin), c.slave_nodes, c.slave_half_thick, c.seg_nodes, c.seg_reach, cen, s.x],
+                      inputs=[g, len(c.class_start), wp.vec3d(*c.origin), c.slave_nodes, c.slave_half_thick, c.seg_nodes,
+                              c.seg_reach, cen, s.x],
                       outputs=[cand, count, self.contact_overflow[k:k + 1]], device=m.device)
 
     def contact_forces(self, s: State) -> None:
@@ -147,7 +163,7 @@ class ExplicitSolver:
         if not m.contacts:
             return
         s.fc.zero_()
-        for k, (c, (cand, count), (ids, radii, starts)) in enumerate(zip(m.contacts, self._cands, self._classes)):
+        for k, (c, g, (cand, count)) in enumerate(zip(m.contacts, self._grids, self._cands)):
             common = [c.slave_nodes, c.slave_half_thick, c.seg_nodes, c.seg_half_thick, c.seg_two_sided, c.seg_elem,
                       c.seg_k, c.slave_k, s.failed, s.sh_failed, m.mass, m.bc_mask, s.x, s.v, s.dt,
                       int(c.soft), float(c.sofscl), float(c.friction), float(c.fd), float(c.dc), float(c.vdc), int(c.ignore)]
@@ -156,7 +172,7 @@ class ExplicitSolver:
                       block_dim=CONTACT_BLOCK, device=m.device)
             # the nodes whose candidate list overflowed at the last rebuild (none: every thread returns at once)
             wp.launch(contact_overflow_nodes, c.slave_nodes.shape[0],
-                      inputs=[count, ids, radii, starts, wp.vec3d(*c.origin), c.seg_reach, self._centroids[k]] + common,
+                      inputs=[count, g, len(c.class_start), wp.vec3d(*c.origin), c.seg_reach, self._centroids[k]] + common,
                       outputs=outputs, device=m.device)
 
     def constraint_forces(self, s: State) -> None:

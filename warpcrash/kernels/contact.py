@@ -2,8 +2,12 @@
 *CONTACT_AUTOMATIC_SINGLE_SURFACE), SOFT = 0 or 1 stiffness, Coulomb friction with exponential
 decay from static to dynamic, viscous normal damping (VDC).
 
-Broad phase: a hash grid over segment centroids, rebuilt by the host between blocks of cycles;
-each query reaches (segment size / 2 + contact thickness + margin). Narrow phase per slave node:
+Broad phase: a uniform hashed grid per segment size class over the segment centroids (SegmentGrid:
+cell keys, a radix sort, cell ranges), rebuilt every CONTACT_REBUILD_CYCLES cycles inside the
+captured cycle; each query reaches (segment size / 2 + contact thickness + margin). Our own grid,
+not wp.HashGrid: a CUDA graph that builds several wp.HashGrids copies every grid's descriptor from
+one static host variable at replay, so all of them become the last one built (Warp 1.19,
+native/hashgrid.cpp); docs/ARCHITECTURE.md. Narrow phase per slave node:
 the closest point on the nearest segment (two triangles), penetration h - |x - closest| for shells
 (two sided, h = half the thicknesses; continuous from the face over its edges), -d_n for solid
 faces (outward normal, node over the face). Force k p with
@@ -136,32 +140,114 @@ def within_reach(n: int, s: int, p: wp.vec3, hs: float, seg_nodes: wp.array2d(dt
     return wp.length_sq(centroid[s] - p) <= r * r
 
 
+@wp.struct
+class SegmentGrid:
+    """Broad-phase grid of one interface, one hashed uniform grid per segment size class. Per
+    class: cell width [mm] (the class's reach), cells per axis (the grid wraps around), first cell
+    in the cell arrays. Per segment: its class, and (sorted by cell after a build) keys / ids, of
+    length 2 x segments for the radix sort. Per cell: the range [start, end) of its segments in ids."""
+
+    class_width: wp.array(dtype=float)
+    class_dim: wp.array(dtype=int)
+    class_cell0: wp.array(dtype=int)
+    seg_class: wp.array(dtype=int)
+    keys: wp.array(dtype=int)
+    ids: wp.array(dtype=int)
+    cell_start: wp.array(dtype=int)
+    cell_end: wp.array(dtype=int)
+
+
+@wp.func
+def wrap_cell(i: int, d: int):
+    # cell coordinate modulo the grid's cells per axis (the grid repeats in space)
+    m = i % d
+    if m < 0:
+        m += d
+    return m
+
+
+@wp.func
+def grid_cell_index(g: SegmentGrid, k: int, ix: int, iy: int, iz: int):
+    # flat index of cell (ix, iy, iz) of class k's grid in the cell arrays
+    d = g.class_dim[k]
+    return g.class_cell0[k] + (wrap_cell(iz, d) * d + wrap_cell(iy, d)) * d + wrap_cell(ix, d)
+
+
+@wp.func
+def axis_cells(x: float, r: float, w_inv: float, d: int):
+    # the cells lo..hi along one axis that [x - r, x + r] overlaps; all d of them where it spans
+    # the whole period (so that no cell is visited twice)
+    lo = int(wp.floor((x - r) * w_inv))
+    hi = int(wp.floor((x + r) * w_inv))
+    if hi - lo + 1 >= d:
+        return 0, d - 1
+    return lo, hi
+
+
+@wp.func
+def grid_query_bounds(g: SegmentGrid, k: int, p: wp.vec3, r: float):
+    # the cells of class k's grid that the ball (p, r) overlaps: lo..hi per axis
+    w_inv = 1.0 / g.class_width[k]
+    d = g.class_dim[k]
+    x0, x1 = axis_cells(p[0], r, w_inv, d)
+    y0, y1 = axis_cells(p[1], r, w_inv, d)
+    z0, z1 = axis_cells(p[2], r, w_inv, d)
+    return wp.vec3i(x0, y0, z0), wp.vec3i(x1, y1, z1)
+
+
 @wp.kernel
-def contact_candidates(grids: wp.array(dtype=wp.uint64), class_radius: wp.array(dtype=float),
-                       class_start: wp.array(dtype=int), origin: wp.vec3d, slave_nodes: wp.array(dtype=int),
+def grid_cell_keys(g: SegmentGrid, centroid: wp.array(dtype=wp.vec3)):
+    """Each segment's cell key in its class's grid (cell = floor(centroid / width) mod dim)."""
+    s = wp.tid()
+    k = g.seg_class[s]
+    p = centroid[s]
+    w_inv = 1.0 / g.class_width[k]
+    g.keys[s] = grid_cell_index(g, k, int(wp.floor(p[0] * w_inv)), int(wp.floor(p[1] * w_inv)), int(wp.floor(p[2] * w_inv)))
+    g.ids[s] = s
+
+
+@wp.kernel
+def grid_cell_ranges(g: SegmentGrid, n: int):
+    """After the sort by key: each occupied cell's [start, end) in ids (cells zeroed before: empty)."""
+    i = wp.tid()
+    c = g.keys[i]
+    if i == 0:
+        g.cell_start[c] = 0
+    elif g.keys[i - 1] != c:
+        g.cell_start[c] = i
+    if i == n - 1:
+        g.cell_end[c] = n
+    elif g.keys[i + 1] != c:
+        g.cell_end[c] = i + 1
+
+
+@wp.kernel
+def contact_candidates(g: SegmentGrid, class_count: int, origin: wp.vec3d, slave_nodes: wp.array(dtype=int),
                        slave_half_thick: wp.array(dtype=float), seg_nodes: wp.array2d(dtype=int), seg_reach: wp.array(dtype=float), centroid: wp.array(dtype=wp.vec3),
                        x: wp.array(dtype=wp.vec3d), cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int),
                        overflow: wp.array(dtype=int)):
-    """Broad phase, once per rebuild: the segments of every size class (one hash grid each, over
-    the class's centroids) within that class's reach of each slave node, at most cand.shape[1];
-    a node with more gets the count -1 (the cycle then walks the grids for it) and counts once
-    in overflow."""
+    """Broad phase, once per rebuild: the segments of every size class within that class's reach
+    of each slave node (the cells a ball of the reach overlaps), at most cand.shape[1], in cell
+    order; a node with more gets the count -1 (the cycle then walks the grid for it) and counts
+    once in overflow."""
     i = wp.tid()
     n = slave_nodes[i]
     p = wp.vec3(x[n] - origin)
     hs = slave_half_thick[i]
     c = int(0)
     cap = cand.shape[1]
-    for k in range(grids.shape[0]):
-        r = class_radius[k] + hs
-        q = wp.hash_grid_query(grids[k], p, r)
-        l = int(0)
-        while wp.hash_grid_query_next(q, l):
-            s = class_start[k] + l
-            if within_reach(n, s, p, hs, seg_nodes, seg_reach, centroid):
-                if c < cap:
-                    cand[i, c] = s
-                c += 1
+    for k in range(class_count):
+        lo, hi = grid_query_bounds(g, k, p, g.class_width[k] + hs)
+        for iz in range(lo[2], hi[2] + 1):
+            for iy in range(lo[1], hi[1] + 1):
+                for ix in range(lo[0], hi[0] + 1):
+                    cell = grid_cell_index(g, k, ix, iy, iz)
+                    for j in range(g.cell_start[cell], g.cell_end[cell]):
+                        s = g.ids[j]
+                        if within_reach(n, s, p, hs, seg_nodes, seg_reach, centroid):
+                            if c < cap:
+                                cand[i, c] = s
+                            c += 1
     if c > cap:
         wp.atomic_add(overflow, 0, 1)
         c = -1
@@ -320,9 +406,8 @@ def contact_nodes_to_segments(
 @wp.kernel
 def contact_overflow_nodes(
     cand_count: wp.array(dtype=int),
-    grids: wp.array(dtype=wp.uint64),
-    class_radius: wp.array(dtype=float),
-    class_start: wp.array(dtype=int),
+    g: SegmentGrid,
+    class_count: int,
     origin: wp.vec3d,
     seg_reach: wp.array(dtype=float),
     centroid: wp.array(dtype=wp.vec3),
@@ -354,7 +439,7 @@ def contact_overflow_nodes(
     init_pen: wp.array(dtype=float),
 ):
     """The same force for the slave nodes whose candidate list overflowed at the last rebuild
-    (cand_count -1): their segments come from walking the hash grids every cycle. A kernel of its
+    (cand_count -1): their segments come from walking the grid every cycle. A kernel of its
     own, so that the common path keeps its registers (90 against 124 with the walk inlined)."""
     i = wp.tid()
     if cand_count[i] >= 0:
@@ -371,15 +456,17 @@ def contact_overflow_nodes(
     best_w = wp.vec4()
     hs = slave_half_thick[i]
     p = wp.vec3(xn - origin)
-    for k in range(grids.shape[0]):
-        r = class_radius[k] + hs
-        q = wp.hash_grid_query(grids[k], p, r)
-        l = int(0)
-        while wp.hash_grid_query_next(q, l):
-            s = class_start[k] + l
-            if within_reach(n, s, p, hs, seg_nodes, seg_reach, centroid):
-                best, best_pen, best_nrm, best_w = nearer_segment(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided,
-                                                                  seg_elem, hex_failed, sh_failed, x, best, best_pen,
-                                                                  best_nrm, best_w)
+    for k in range(class_count):
+        lo, hi = grid_query_bounds(g, k, p, g.class_width[k] + hs)
+        for iz in range(lo[2], hi[2] + 1):
+            for iy in range(lo[1], hi[1] + 1):
+                for ix in range(lo[0], hi[0] + 1):
+                    cell = grid_cell_index(g, k, ix, iy, iz)
+                    for j in range(g.cell_start[cell], g.cell_end[cell]):
+                        s = g.ids[j]
+                        if within_reach(n, s, p, hs, seg_nodes, seg_reach, centroid):
+                            best, best_pen, best_nrm, best_w = nearer_segment(
+                                s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem, hex_failed, sh_failed,
+                                x, best, best_pen, best_nrm, best_w)
     contact_response(i, n, best, best_pen, best_nrm, best_w, seg_nodes, seg_k, slave_k, mass, bc_mask, v, h,
                      soft, sofscl, fs, fd, dc, vdc, ignore, f, fc, slave_force, init_pen)
