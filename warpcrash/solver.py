@@ -21,7 +21,7 @@ import warp as wp
 
 from .kernels.beam import beam_forces
 from .kernels.constraints import joint_pair_forces, joint_stiffness_torques, spotweld_forces
-from .kernels.contact import (CONTACT_BLOCK, SegmentGrid, contact_candidates, contact_nodes_to_segments,
+from .kernels.contact import (CONTACT_BLOCK, ContactSurface, SegmentGrid, contact_candidates, contact_nodes_to_segments,
                               contact_overflow_nodes, grid_cell_keys, grid_cell_ranges, segment_centroids)
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import SHELL_BLOCK, shell_bt_forces
@@ -59,6 +59,19 @@ def segment_grid(c, device) -> SegmentGrid:
     return g
 
 
+def contact_surface(c) -> ContactSurface:
+    """The kernels' view of one contact interface (its arrays and *CONTACT card values)."""
+    cs = ContactSurface()
+    for name in ("slave_nodes", "slave_half_thick", "slave_k", "seg_nodes", "seg_half_thick", "seg_two_sided",
+                 "seg_elem", "seg_k", "seg_reach"):
+        setattr(cs, name, getattr(c, name))
+    cs.origin = wp.vec3d(*c.origin)
+    cs.class_count = len(c.class_start)
+    cs.soft, cs.sofscl, cs.fs, cs.fd = int(c.soft), float(c.sofscl), float(c.friction), float(c.fd)
+    cs.dc, cs.vdc, cs.ignore = float(c.dc), float(c.vdc), int(c.ignore)
+    return cs
+
+
 class ExplicitSolver:
     """Advances a State of one Model; holds only scratch arrays, no global state."""
 
@@ -68,6 +81,7 @@ class ExplicitSolver:
         self.dt_partial = wp.zeros((n + DT_CHUNK - 1) // DT_CHUNK, dtype=float, device=model.device)  # one per block
         self._graphs: dict[tuple[int, int], wp.Graph] = {}
         self._moving_walls = bool(len(model.wall_ids)) and bool((model.wall_mass.numpy() > 0.0).any())
+        self._surfaces = [contact_surface(c) for c in model.contacts]  # per interface: its ContactSurface
         self._grids = []  # per interface: its SegmentGrid
         self._centroids = []
         self._cands = []
@@ -144,17 +158,15 @@ class ExplicitSolver:
         class's grid cells by centroid, then each slave node's candidate segments within the
         reach, which the cycles until the next rebuild test."""
         m = self.model
-        for k, (c, g, cen, (cand, count)) in enumerate(zip(m.contacts, self._grids, self._centroids, self._cands)):
-            ns = c.seg_nodes.shape[0]
-            wp.launch(segment_centroids, ns, inputs=[c.seg_nodes, s.x, wp.vec3d(*c.origin)], outputs=[cen], device=m.device)
+        for k, (cs, g, cen, (cand, count)) in enumerate(zip(self._surfaces, self._grids, self._centroids, self._cands)):
+            ns = cs.seg_nodes.shape[0]
+            wp.launch(segment_centroids, ns, inputs=[cs, s.x], outputs=[cen], device=m.device)
             wp.launch(grid_cell_keys, ns, inputs=[g, cen], device=m.device)
             wp.utils.radix_sort_pairs(g.keys, g.ids, ns, end_bit=max(int(g.cell_start.shape[0]).bit_length(), 1))
             g.cell_start.zero_()
             g.cell_end.zero_()
             wp.launch(grid_cell_ranges, ns, inputs=[g, ns], device=m.device)
-            wp.launch(contact_candidates, c.slave_nodes.shape[0],
-                      inputs=[g, len(c.class_start), wp.vec3d(*c.origin), c.slave_nodes, c.slave_half_thick, c.seg_nodes,
-                              c.seg_reach, cen, s.x],
+            wp.launch(contact_candidates, cs.slave_nodes.shape[0], inputs=[cs, g, cen, s.x],
                       outputs=[cand, count, self.contact_overflow[k:k + 1]], device=m.device)
 
     def contact_forces(self, s: State) -> None:
@@ -163,17 +175,14 @@ class ExplicitSolver:
         if not m.contacts:
             return
         s.fc.zero_()
-        for k, (c, g, (cand, count)) in enumerate(zip(m.contacts, self._grids, self._cands)):
-            common = [c.slave_nodes, c.slave_half_thick, c.seg_nodes, c.seg_half_thick, c.seg_two_sided, c.seg_elem,
-                      c.seg_k, c.slave_k, s.failed, s.sh_failed, m.mass, m.bc_mask, s.x, s.v, s.dt,
-                      int(c.soft), float(c.sofscl), float(c.friction), float(c.fd), float(c.dc), float(c.vdc), int(c.ignore)]
+        for k, (cs, g, cen, (cand, count)) in enumerate(zip(self._surfaces, self._grids, self._centroids, self._cands)):
+            common = [s.failed, s.sh_failed, m.mass, m.bc_mask, s.x, s.v, s.dt]
             outputs = [s.f, s.fc, s.contact_force[k], s.contact_init_pen[k]]
-            wp.launch(contact_nodes_to_segments, c.slave_nodes.shape[0], inputs=[cand, count] + common, outputs=outputs,
+            n = cs.slave_nodes.shape[0]
+            wp.launch(contact_nodes_to_segments, n, inputs=[cs, cand, count] + common, outputs=outputs,
                       block_dim=CONTACT_BLOCK, device=m.device)
             # the nodes whose candidate list overflowed at the last rebuild (none: every thread returns at once)
-            wp.launch(contact_overflow_nodes, c.slave_nodes.shape[0],
-                      inputs=[count, g, len(c.class_start), wp.vec3d(*c.origin), c.seg_reach, self._centroids[k]] + common,
-                      outputs=outputs, device=m.device)
+            wp.launch(contact_overflow_nodes, n, inputs=[cs, g, cen, count] + common, outputs=outputs, device=m.device)
 
     def constraint_forces(self, s: State) -> None:
         """Penalty joints and spotwelds (node-pair springs, kernels/constraints.py)."""

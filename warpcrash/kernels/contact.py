@@ -63,27 +63,54 @@ def closest_on_triangle(p: wp.vec3, a: wp.vec3, b: wp.vec3, c: wp.vec3):
     return a + ab * v + ac * w, wp.vec3(1.0 - v - w, v, w)
 
 
+@wp.struct
+class ContactSurface:
+    """One contact interface as the kernels see it. Slave nodes: node index, shell offset [mm],
+    SOFT = 0 stiffness [kN/mm] (0: the segment's). Segments (quads; triangles repeat a node): nodes,
+    shell offset [mm] (0: solid face), two sided (1: shell), element (shell index, or -1 - hex
+    index), SOFT = 0 stiffness [kN/mm], broad-phase reach [mm]. The float32 broad-phase frame's
+    origin [mm], the number of segment size classes, and the *CONTACT card values: SOFT, SOFSCL,
+    static / dynamic friction, decay DC [ms/mm], VDC [% of critical], IGNORE."""
+
+    slave_nodes: wp.array(dtype=int)
+    slave_half_thick: wp.array(dtype=float)
+    slave_k: wp.array(dtype=float)
+    seg_nodes: wp.array2d(dtype=int)
+    seg_half_thick: wp.array(dtype=float)
+    seg_two_sided: wp.array(dtype=int)
+    seg_elem: wp.array(dtype=int)
+    seg_k: wp.array(dtype=float)
+    seg_reach: wp.array(dtype=float)
+    origin: wp.vec3d
+    class_count: int
+    soft: int
+    sofscl: float
+    fs: float
+    fd: float
+    dc: float
+    vdc: float
+    ignore: int
+
+
 @wp.kernel
-def segment_centroids(seg_nodes: wp.array2d(dtype=int), x: wp.array(dtype=wp.vec3d), origin: wp.vec3d,
-                      centroid: wp.array(dtype=wp.vec3)):
+def segment_centroids(cs: ContactSurface, x: wp.array(dtype=wp.vec3d), centroid: wp.array(dtype=wp.vec3)):
     """Segment centres (float32, relative to the interface origin) for the broad phase."""
     s = wp.tid()
-    c = (x[seg_nodes[s, 0]] + x[seg_nodes[s, 1]] + x[seg_nodes[s, 2]] + x[seg_nodes[s, 3]]) * wp.float64(0.25)
-    centroid[s] = wp.vec3(c - origin)
+    sn = cs.seg_nodes
+    c = (x[sn[s, 0]] + x[sn[s, 1]] + x[sn[s, 2]] + x[sn[s, 3]]) * wp.float64(0.25)
+    centroid[s] = wp.vec3(c - cs.origin)
 
 
 @wp.func
-def segment_penetration(s: int, xn: wp.vec3d, hs: float, seg_nodes: wp.array2d(dtype=int),
-                        seg_half_thick: wp.array(dtype=float), seg_two_sided: wp.array(dtype=int),
-                        seg_elem: wp.array(dtype=int), hex_failed: wp.array(dtype=int), sh_failed: wp.array(dtype=int),
-                        x: wp.array(dtype=wp.vec3d)):
+def segment_penetration(cs: ContactSurface, s: int, xn: wp.vec3d, hs: float, hex_failed: wp.array(dtype=int),
+                        sh_failed: wp.array(dtype=int), x: wp.array(dtype=wp.vec3d)):
     # penetration of a node (half thickness hs) into segment s, the push direction and the
     # closest point's weights on the segment's nodes; pen <= 0: no contact (or an eroded segment)
     pen = float(-1.0)
     dirn = wp.vec3()
     wv = wp.vec4()
     # eroded elements leave the surface (seg_elem: shell index, or -1 - hex index)
-    el = seg_elem[s]
+    el = cs.seg_elem[s]
     eroded = int(0)
     if el >= 0:
         if sh_failed[el] != 0:
@@ -93,10 +120,10 @@ def segment_penetration(s: int, xn: wp.vec3d, hs: float, seg_nodes: wp.array2d(d
     if eroded != 0:
         return pen, dirn, wv
     # segment geometry relative to the slave node (float32 near the contact)
-    q0 = wp.vec3(x[seg_nodes[s, 0]] - xn)
-    q1 = wp.vec3(x[seg_nodes[s, 1]] - xn)
-    q2 = wp.vec3(x[seg_nodes[s, 2]] - xn)
-    q3 = wp.vec3(x[seg_nodes[s, 3]] - xn)
+    q0 = wp.vec3(x[cs.seg_nodes[s, 0]] - xn)
+    q1 = wp.vec3(x[cs.seg_nodes[s, 1]] - xn)
+    q2 = wp.vec3(x[cs.seg_nodes[s, 2]] - xn)
+    q3 = wp.vec3(x[cs.seg_nodes[s, 3]] - xn)
     nrm = wp.cross(q2 - q0, q3 - q1)
     ln = wp.length(nrm)
     if ln <= 0.0:
@@ -113,9 +140,9 @@ def segment_penetration(s: int, xn: wp.vec3d, hs: float, seg_nodes: wp.array2d(d
     d = -c  # from the segment's closest point to the node
     dn = wp.dot(d, nrm)
     dist = wp.length(d)
-    hc = seg_half_thick[s] + hs
+    hc = cs.seg_half_thick[s] + hs
     dirn = nrm
-    if seg_two_sided[s] != 0:
+    if cs.seg_two_sided[s] != 0:
         # shells: distance to the closest point (continuous from the face to its edges)
         pen = hc - dist
         if dist > 1.0e-6 * hc:
@@ -129,14 +156,14 @@ def segment_penetration(s: int, xn: wp.vec3d, hs: float, seg_nodes: wp.array2d(d
 
 
 @wp.func
-def within_reach(n: int, s: int, p: wp.vec3, hs: float, seg_nodes: wp.array2d(dtype=int), seg_reach: wp.array(dtype=float),
-                 centroid: wp.array(dtype=wp.vec3)):
+def within_reach(cs: ContactSurface, n: int, s: int, p: wp.vec3, hs: float, centroid: wp.array(dtype=wp.vec3)):
     # a segment is a candidate of node n: not one of n's own, its centroid within the segment's
     # reach (half its diagonal, its thickness offset, half a diagonal of motion margin) plus the
     # node's own thickness offset hs
-    if n == seg_nodes[s, 0] or n == seg_nodes[s, 1] or n == seg_nodes[s, 2] or n == seg_nodes[s, 3]:
+    sn = cs.seg_nodes
+    if n == sn[s, 0] or n == sn[s, 1] or n == sn[s, 2] or n == sn[s, 3]:
         return False
-    r = seg_reach[s] + hs
+    r = cs.seg_reach[s] + hs
     return wp.length_sq(centroid[s] - p) <= r * r
 
 
@@ -222,21 +249,19 @@ def grid_cell_ranges(g: SegmentGrid, n: int):
 
 
 @wp.kernel
-def contact_candidates(g: SegmentGrid, class_count: int, origin: wp.vec3d, slave_nodes: wp.array(dtype=int),
-                       slave_half_thick: wp.array(dtype=float), seg_nodes: wp.array2d(dtype=int), seg_reach: wp.array(dtype=float), centroid: wp.array(dtype=wp.vec3),
-                       x: wp.array(dtype=wp.vec3d), cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int),
-                       overflow: wp.array(dtype=int)):
+def contact_candidates(cs: ContactSurface, g: SegmentGrid, centroid: wp.array(dtype=wp.vec3), x: wp.array(dtype=wp.vec3d),
+                       cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int), overflow: wp.array(dtype=int)):
     """Broad phase, once per rebuild: the segments of every size class within that class's reach
     of each slave node (the cells a ball of the reach overlaps), at most cand.shape[1], in cell
     order; a node with more gets the count -1 (the cycle then walks the grid for it) and counts
     once in overflow."""
     i = wp.tid()
-    n = slave_nodes[i]
-    p = wp.vec3(x[n] - origin)
-    hs = slave_half_thick[i]
+    n = cs.slave_nodes[i]
+    p = wp.vec3(x[n] - cs.origin)
+    hs = cs.slave_half_thick[i]
     c = int(0)
     cap = cand.shape[1]
-    for k in range(class_count):
+    for k in range(cs.class_count):
         lo, hi = grid_query_bounds(g, k, p, g.class_width[k] + hs)
         for iz in range(lo[2], hi[2] + 1):
             for iy in range(lo[1], hi[1] + 1):
@@ -244,7 +269,7 @@ def contact_candidates(g: SegmentGrid, class_count: int, origin: wp.vec3d, slave
                     cell = grid_cell_index(g, k, ix, iy, iz)
                     for j in range(g.cell_start[cell], g.cell_end[cell]):
                         s = g.ids[j]
-                        if within_reach(n, s, p, hs, seg_nodes, seg_reach, centroid):
+                        if within_reach(cs, n, s, p, hs, centroid):
                             if c < cap:
                                 cand[i, c] = s
                             c += 1
@@ -255,13 +280,11 @@ def contact_candidates(g: SegmentGrid, class_count: int, origin: wp.vec3d, slave
 
 
 @wp.func
-def nearer_segment(s: int, xn: wp.vec3d, hs: float, seg_nodes: wp.array2d(dtype=int),
-                   seg_half_thick: wp.array(dtype=float), seg_two_sided: wp.array(dtype=int),
-                   seg_elem: wp.array(dtype=int), hex_failed: wp.array(dtype=int), sh_failed: wp.array(dtype=int),
-                   x: wp.array(dtype=wp.vec3d), best: int, best_pen: float, best_nrm: wp.vec3, best_w: wp.vec4):
+def nearer_segment(cs: ContactSurface, s: int, xn: wp.vec3d, hs: float, hex_failed: wp.array(dtype=int),
+                   sh_failed: wp.array(dtype=int), x: wp.array(dtype=wp.vec3d),
+                   best: int, best_pen: float, best_nrm: wp.vec3, best_w: wp.vec4):
     # the deeper of the best segment so far and segment s (the first of equals stays)
-    pen, dirn, wv = segment_penetration(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem, hex_failed,
-                                        sh_failed, x)
+    pen, dirn, wv = segment_penetration(cs, s, xn, hs, hex_failed, sh_failed, x)
     if pen > best_pen:
         return s, pen, dirn, wv
     return best, best_pen, best_nrm, best_w
@@ -269,26 +292,17 @@ def nearer_segment(s: int, xn: wp.vec3d, hs: float, seg_nodes: wp.array2d(dtype=
 
 @wp.func
 def contact_response(
+    cs: ContactSurface,
     i: int,
     n: int,
     best: int,
     best_pen: float,
     best_nrm: wp.vec3,
     best_w: wp.vec4,
-    seg_nodes: wp.array2d(dtype=int),
-    seg_k: wp.array(dtype=float),
-    slave_k: wp.array(dtype=float),
     mass: wp.array(dtype=float),
     bc_mask: wp.array(dtype=int),
     v: wp.array(dtype=wp.vec3d),
     h: float,
-    soft: int,
-    sofscl: float,
-    fs: float,
-    fd: float,
-    dc: float,
-    vdc: float,
-    ignore: int,
     f: wp.array(dtype=wp.vec3),
     fc: wp.array(dtype=wp.vec3),
     slave_force: wp.array(dtype=wp.vec3),
@@ -298,7 +312,7 @@ def contact_response(
     # shared by the segment's nodes with the closest point's weights. IGNORE = 1: the penetration
     # a node starts with (init_pen < 0: not yet measured) is tolerated and shrinks as the node
     # backs out; only penetration beyond it is pushed back (LS-DYNA *CONTACT card C IGNORE).
-    if ignore != 0:
+    if cs.ignore != 0:
         if init_pen[i] < 0.0:
             init_pen[i] = best_pen
         elif best_pen < init_pen[i]:
@@ -314,7 +328,7 @@ def contact_response(
     fixed = int(0)
     vm = wp.vec3d()
     for k in range(4):
-        nk = seg_nodes[best, k]
+        nk = cs.seg_nodes[best, k]
         mm += best_w[k] * mass[nk]
         vm += v[nk] * wp.float64(best_w[k])
         if best_w[k] > 0.0 and (bc_mask[nk] & 7) == 7:
@@ -322,19 +336,19 @@ def contact_response(
     meff = ms
     if mm > 0.0 and fixed == 0:  # a fixed segment acts as infinitely heavy
         meff = ms * mm / (ms + mm)
-    kpen = sofscl * meff / (h * h)
-    if soft == 0:
-        kpen = seg_k[best]
-        if slave_k[i] > 0.0:
-            kpen = wp.min(kpen, slave_k[i])
+    kpen = cs.sofscl * meff / (h * h)
+    if cs.soft == 0:
+        kpen = cs.seg_k[best]
+        if cs.slave_k[i] > 0.0:
+            kpen = wp.min(kpen, cs.slave_k[i])
     vrel = wp.vec3(v[n] - vm)
     vn_rel = wp.dot(vrel, best_nrm)
     # viscous damping of the normal relative velocity, VDC percent of critical 2 sqrt(k m*)
-    fn = kpen * best_pen - 0.02 * vdc * wp.sqrt(kpen * meff) * vn_rel
+    fn = kpen * best_pen - 0.02 * cs.vdc * wp.sqrt(kpen * meff) * vn_rel
     F = fn * best_nrm
     vt = vrel - vn_rel * best_nrm
     lt = wp.length(vt)
-    mu = fd + (fs - fd) * wp.exp(-dc * lt)
+    mu = cs.fd + (cs.fs - cs.fd) * wp.exp(-cs.dc * lt)
     if mu > 0.0 and lt > 0.0 and fn > 0.0:
         ft = wp.min(mu * fn, meff * lt / h)
         F = F - ft * vt / lt
@@ -342,23 +356,26 @@ def contact_response(
     wp.atomic_add(fc, n, F)
     for k in range(4):
         if best_w[k] != 0.0:
-            wp.atomic_sub(f, seg_nodes[best, k], best_w[k] * F)
-            wp.atomic_sub(fc, seg_nodes[best, k], best_w[k] * F)
+            wp.atomic_sub(f, cs.seg_nodes[best, k], best_w[k] * F)
+            wp.atomic_sub(fc, cs.seg_nodes[best, k], best_w[k] * F)
     slave_force[i] = F
+
+
+@wp.func
+def slave_start(cs: ContactSurface, i: int, mass: wp.array(dtype=float), dt: wp.array(dtype=float),
+                slave_force: wp.array(dtype=wp.vec3)):
+    # a slave node's force is cleared each cycle; it takes part when the step and its mass are positive
+    n = cs.slave_nodes[i]
+    slave_force[i] = wp.vec3()
+    h = dt[1]
+    return n, h, h > 0.0 and mass[n] > 0.0
 
 
 @wp.kernel
 def contact_nodes_to_segments(
+    cs: ContactSurface,
     cand: wp.array2d(dtype=int),
     cand_count: wp.array(dtype=int),
-    slave_nodes: wp.array(dtype=int),
-    slave_half_thick: wp.array(dtype=float),
-    seg_nodes: wp.array2d(dtype=int),
-    seg_half_thick: wp.array(dtype=float),
-    seg_two_sided: wp.array(dtype=int),
-    seg_elem: wp.array(dtype=int),
-    seg_k: wp.array(dtype=float),
-    slave_k: wp.array(dtype=float),
     hex_failed: wp.array(dtype=int),
     sh_failed: wp.array(dtype=int),
     mass: wp.array(dtype=float),
@@ -366,13 +383,6 @@ def contact_nodes_to_segments(
     x: wp.array(dtype=wp.vec3d),
     v: wp.array(dtype=wp.vec3d),
     dt: wp.array(dtype=float),
-    soft: int,
-    sofscl: float,
-    fs: float,
-    fd: float,
-    dc: float,
-    vdc: float,
-    ignore: int,
     f: wp.array(dtype=wp.vec3),
     fc: wp.array(dtype=wp.vec3),
     slave_force: wp.array(dtype=wp.vec3),
@@ -384,41 +394,27 @@ def contact_nodes_to_segments(
     nc = cand_count[i]
     if nc < 0:
         return
-    n = slave_nodes[i]
-    slave_force[i] = wp.vec3()
-    h = dt[1]
-    if h <= 0.0 or mass[n] <= 0.0:
+    n, h, active = slave_start(cs, i, mass, dt, slave_force)
+    if not active:
         return
     xn = x[n]
     best = int(-1)
     best_pen = float(0.0)
     best_nrm = wp.vec3()
     best_w = wp.vec4()
-    hs = slave_half_thick[i]
+    hs = cs.slave_half_thick[i]
     for j in range(nc):
-        s = cand[i, j]
-        best, best_pen, best_nrm, best_w = nearer_segment(s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem,
-                                                          hex_failed, sh_failed, x, best, best_pen, best_nrm, best_w)
-    contact_response(i, n, best, best_pen, best_nrm, best_w, seg_nodes, seg_k, slave_k, mass, bc_mask, v, h,
-                     soft, sofscl, fs, fd, dc, vdc, ignore, f, fc, slave_force, init_pen)
+        best, best_pen, best_nrm, best_w = nearer_segment(cs, cand[i, j], xn, hs, hex_failed, sh_failed, x,
+                                                          best, best_pen, best_nrm, best_w)
+    contact_response(cs, i, n, best, best_pen, best_nrm, best_w, mass, bc_mask, v, h, f, fc, slave_force, init_pen)
 
 
 @wp.kernel
 def contact_overflow_nodes(
-    cand_count: wp.array(dtype=int),
+    cs: ContactSurface,
     g: SegmentGrid,
-    class_count: int,
-    origin: wp.vec3d,
-    seg_reach: wp.array(dtype=float),
     centroid: wp.array(dtype=wp.vec3),
-    slave_nodes: wp.array(dtype=int),
-    slave_half_thick: wp.array(dtype=float),
-    seg_nodes: wp.array2d(dtype=int),
-    seg_half_thick: wp.array(dtype=float),
-    seg_two_sided: wp.array(dtype=int),
-    seg_elem: wp.array(dtype=int),
-    seg_k: wp.array(dtype=float),
-    slave_k: wp.array(dtype=float),
+    cand_count: wp.array(dtype=int),
     hex_failed: wp.array(dtype=int),
     sh_failed: wp.array(dtype=int),
     mass: wp.array(dtype=float),
@@ -426,13 +422,6 @@ def contact_overflow_nodes(
     x: wp.array(dtype=wp.vec3d),
     v: wp.array(dtype=wp.vec3d),
     dt: wp.array(dtype=float),
-    soft: int,
-    sofscl: float,
-    fs: float,
-    fd: float,
-    dc: float,
-    vdc: float,
-    ignore: int,
     f: wp.array(dtype=wp.vec3),
     fc: wp.array(dtype=wp.vec3),
     slave_force: wp.array(dtype=wp.vec3),
@@ -444,19 +433,17 @@ def contact_overflow_nodes(
     i = wp.tid()
     if cand_count[i] >= 0:
         return
-    n = slave_nodes[i]
-    slave_force[i] = wp.vec3()
-    h = dt[1]
-    if h <= 0.0 or mass[n] <= 0.0:
+    n, h, active = slave_start(cs, i, mass, dt, slave_force)
+    if not active:
         return
     xn = x[n]
     best = int(-1)
     best_pen = float(0.0)
     best_nrm = wp.vec3()
     best_w = wp.vec4()
-    hs = slave_half_thick[i]
-    p = wp.vec3(xn - origin)
-    for k in range(class_count):
+    hs = cs.slave_half_thick[i]
+    p = wp.vec3(xn - cs.origin)
+    for k in range(cs.class_count):
         lo, hi = grid_query_bounds(g, k, p, g.class_width[k] + hs)
         for iz in range(lo[2], hi[2] + 1):
             for iy in range(lo[1], hi[1] + 1):
@@ -464,9 +451,7 @@ def contact_overflow_nodes(
                     cell = grid_cell_index(g, k, ix, iy, iz)
                     for j in range(g.cell_start[cell], g.cell_end[cell]):
                         s = g.ids[j]
-                        if within_reach(n, s, p, hs, seg_nodes, seg_reach, centroid):
-                            best, best_pen, best_nrm, best_w = nearer_segment(
-                                s, xn, hs, seg_nodes, seg_half_thick, seg_two_sided, seg_elem, hex_failed, sh_failed,
-                                x, best, best_pen, best_nrm, best_w)
-    contact_response(i, n, best, best_pen, best_nrm, best_w, seg_nodes, seg_k, slave_k, mass, bc_mask, v, h,
-                     soft, sofscl, fs, fd, dc, vdc, ignore, f, fc, slave_force, init_pen)
+                        if within_reach(cs, n, s, p, hs, centroid):
+                            best, best_pen, best_nrm, best_w = nearer_segment(cs, s, xn, hs, hex_failed, sh_failed, x,
+                                                                              best, best_pen, best_nrm, best_w)
+    contact_response(cs, i, n, best, best_pen, best_nrm, best_w, mass, bc_mask, v, h, f, fc, slave_force, init_pen)
