@@ -54,6 +54,7 @@ def segment_grid(c, device) -> SegmentGrid:
     g.seg_class = wp.array(seg_class, dtype=int, device=device)
     g.keys = wp.zeros(2 * max(ns, 1), dtype=int, device=device)  # 2 x: the radix sort's second buffer
     g.ids = wp.zeros(2 * max(ns, 1), dtype=int, device=device)
+    g.pts = wp.zeros(max(ns, 1), dtype=wp.vec4, device=device)
     g.cell_start = wp.zeros(int(cell0[-1]), dtype=int, device=device)
     g.cell_end = wp.zeros(int(cell0[-1]), dtype=int, device=device)
     return g
@@ -165,8 +166,8 @@ class ExplicitSolver:
             wp.utils.radix_sort_pairs(g.keys, g.ids, ns, end_bit=max(int(g.cell_start.shape[0]).bit_length(), 1))
             g.cell_start.zero_()
             g.cell_end.zero_()
-            wp.launch(grid_cell_ranges, ns, inputs=[g, ns], device=m.device)
-            wp.launch(contact_candidates, cs.slave_nodes.shape[0], inputs=[cs, g, cen, s.x],
+            wp.launch(grid_cell_ranges, ns, inputs=[g, ns, cen, cs.seg_reach], device=m.device)
+            wp.launch(contact_candidates, cs.slave_nodes.shape[0], inputs=[cs, g, s.x],
                       outputs=[cand, count, self.contact_overflow[k:k + 1]], device=m.device)
 
     def contact_forces(self, s: State) -> None:
@@ -182,7 +183,7 @@ class ExplicitSolver:
             wp.launch(contact_nodes_to_segments, n, inputs=[cs, cand, count] + common, outputs=outputs,
                       block_dim=CONTACT_BLOCK, device=m.device)
             # the nodes whose candidate list overflowed at the last rebuild (none: every thread returns at once)
-            wp.launch(contact_overflow_nodes, n, inputs=[cs, g, cen, count] + common, outputs=outputs, device=m.device)
+            wp.launch(contact_overflow_nodes, n, inputs=[cs, g, count] + common, outputs=outputs, device=m.device)
 
     def constraint_forces(self, s: State) -> None:
         """Penalty joints and spotwelds (node-pair springs, kernels/constraints.py)."""

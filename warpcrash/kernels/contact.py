@@ -155,24 +155,14 @@ def segment_penetration(cs: ContactSurface, s: int, xn: wp.vec3d, hs: float, hex
     return pen, dirn, wv
 
 
-@wp.func
-def within_reach(cs: ContactSurface, n: int, s: int, p: wp.vec3, hs: float, centroid: wp.array(dtype=wp.vec3)):
-    # a segment is a candidate of node n: not one of n's own, its centroid within the segment's
-    # reach (half its diagonal, its thickness offset, half a diagonal of motion margin) plus the
-    # node's own thickness offset hs
-    sn = cs.seg_nodes
-    if n == sn[s, 0] or n == sn[s, 1] or n == sn[s, 2] or n == sn[s, 3]:
-        return False
-    r = cs.seg_reach[s] + hs
-    return wp.length_sq(centroid[s] - p) <= r * r
-
-
 @wp.struct
 class SegmentGrid:
     """Broad-phase grid of one interface, one hashed uniform grid per segment size class. Per
     class: cell width [mm] (the class's reach), cells per axis (the grid wraps around), first cell
     in the cell arrays. Per segment: its class, and (sorted by cell after a build) keys / ids, of
-    length 2 x segments for the radix sort. Per cell: the range [start, end) of its segments in ids."""
+    length 2 x segments for the radix sort, and per sorted slot the segment's centroid and reach
+    (x, y, z, reach), so that a cell's segments are read from consecutive memory. Per cell: the
+    range [start, end) of its segments in ids."""
 
     class_width: wp.array(dtype=float)
     class_dim: wp.array(dtype=int)
@@ -180,6 +170,7 @@ class SegmentGrid:
     seg_class: wp.array(dtype=int)
     keys: wp.array(dtype=int)
     ids: wp.array(dtype=int)
+    pts: wp.array(dtype=wp.vec4)
     cell_start: wp.array(dtype=int)
     cell_end: wp.array(dtype=int)
 
@@ -234,8 +225,9 @@ def grid_cell_keys(g: SegmentGrid, centroid: wp.array(dtype=wp.vec3)):
 
 
 @wp.kernel
-def grid_cell_ranges(g: SegmentGrid, n: int):
-    """After the sort by key: each occupied cell's [start, end) in ids (cells zeroed before: empty)."""
+def grid_cell_ranges(g: SegmentGrid, n: int, centroid: wp.array(dtype=wp.vec3), seg_reach: wp.array(dtype=float)):
+    """After the sort by key: each occupied cell's [start, end) in ids (cells zeroed before: empty),
+    and each sorted slot's segment centroid and reach."""
     i = wp.tid()
     c = g.keys[i]
     if i == 0:
@@ -246,10 +238,30 @@ def grid_cell_ranges(g: SegmentGrid, n: int):
         g.cell_end[c] = n
     elif g.keys[i + 1] != c:
         g.cell_end[c] = i + 1
+    s = g.ids[i]
+    q = centroid[s]
+    g.pts[i] = wp.vec4(q[0], q[1], q[2], seg_reach[s])
+
+
+@wp.func
+def candidate_at(cs: ContactSurface, g: SegmentGrid, n: int, j: int, p: wp.vec3, hs: float):
+    # the segment in sorted slot j if it is a candidate of node n (else -1): its centroid within
+    # the segment's reach (half its diagonal, its thickness offset, half a diagonal of motion
+    # margin) plus the node's own thickness offset hs, and not one of n's own segments
+    q = g.pts[j]
+    r = q[3] + hs
+    d = wp.vec3(q[0], q[1], q[2]) - p
+    if wp.dot(d, d) > r * r:
+        return -1
+    s = g.ids[j]
+    sn = cs.seg_nodes
+    if n == sn[s, 0] or n == sn[s, 1] or n == sn[s, 2] or n == sn[s, 3]:
+        return -1
+    return s
 
 
 @wp.kernel
-def contact_candidates(cs: ContactSurface, g: SegmentGrid, centroid: wp.array(dtype=wp.vec3), x: wp.array(dtype=wp.vec3d),
+def contact_candidates(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.vec3d),
                        cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int), overflow: wp.array(dtype=int)):
     """Broad phase, once per rebuild: the segments of every size class within that class's reach
     of each slave node (the cells a ball of the reach overlaps), at most cand.shape[1], in cell
@@ -268,8 +280,8 @@ def contact_candidates(cs: ContactSurface, g: SegmentGrid, centroid: wp.array(dt
                 for ix in range(lo[0], hi[0] + 1):
                     cell = grid_cell_index(g, k, ix, iy, iz)
                     for j in range(g.cell_start[cell], g.cell_end[cell]):
-                        s = g.ids[j]
-                        if within_reach(cs, n, s, p, hs, centroid):
+                        s = candidate_at(cs, g, n, j, p, hs)
+                        if s >= 0:
                             if c < cap:
                                 cand[i, c] = s
                             c += 1
@@ -413,7 +425,6 @@ def contact_nodes_to_segments(
 def contact_overflow_nodes(
     cs: ContactSurface,
     g: SegmentGrid,
-    centroid: wp.array(dtype=wp.vec3),
     cand_count: wp.array(dtype=int),
     hex_failed: wp.array(dtype=int),
     sh_failed: wp.array(dtype=int),
@@ -450,8 +461,8 @@ def contact_overflow_nodes(
                 for ix in range(lo[0], hi[0] + 1):
                     cell = grid_cell_index(g, k, ix, iy, iz)
                     for j in range(g.cell_start[cell], g.cell_end[cell]):
-                        s = g.ids[j]
-                        if within_reach(cs, n, s, p, hs, centroid):
+                        s = candidate_at(cs, g, n, j, p, hs)
+                        if s >= 0:
                             best, best_pen, best_nrm, best_w = nearer_segment(cs, s, xn, hs, hex_failed, sh_failed, x,
                                                                               best, best_pen, best_nrm, best_w)
     contact_response(cs, i, n, best, best_pen, best_nrm, best_w, mass, bc_mask, v, h, f, fc, slave_force, init_pen)
