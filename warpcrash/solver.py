@@ -33,6 +33,7 @@ from .kernels.solid_hex import hex_internal_forces
 from .kernels.time_step import DT_BLOCK, DT_CHUNK, dt_block_min, dt_finalize
 from .model import Model, State
 
+OVERFLOW_LANES = 1024  # threads of contact_overflow_nodes (they stride over the overflowed nodes)
 CONTACT_REBUILD_CYCLES = 10  # broad-phase rebuild interval (the reach covers the motion meanwhile)
 CONTACT_CANDIDATES = 96  # segments kept per slave node at a rebuild (more: counted in contact_overflow;
 # the fine truck at rest has up to 75, the 99th percentile 45)
@@ -86,6 +87,7 @@ class ExplicitSolver:
         self._grids = []  # per interface: its SegmentGrid
         self._centroids = []
         self._cands = []
+        self._overflowed = []
         self.contact_candidate_limit = CONTACT_CANDIDATES
         for c in model.contacts:
             self._grids.append(segment_grid(c, model.device))
@@ -93,6 +95,8 @@ class ExplicitSolver:
             ns = c.slave_nodes.shape[0]
             self._cands.append((wp.zeros((ns, self.contact_candidate_limit), dtype=int, device=model.device),
                                 wp.zeros(ns, dtype=int, device=model.device)))
+            # the slave nodes that overflowed at the last rebuild, and how many
+            self._overflowed.append((wp.zeros(ns, dtype=int, device=model.device), wp.zeros(1, dtype=int, device=model.device)))
         # per interface: slave nodes that had more candidates than CONTACT_CANDIDATES (summed over rebuilds)
         self.contact_overflow = wp.zeros(max(len(model.contacts), 1), dtype=int, device=model.device)
 
@@ -167,8 +171,10 @@ class ExplicitSolver:
             g.cell_start.zero_()
             g.cell_end.zero_()
             wp.launch(grid_cell_ranges, ns, inputs=[g, ns, cen, cs.seg_reach], device=m.device)
+            ovf_nodes, ovf_count = self._overflowed[k]
+            ovf_count.zero_()
             wp.launch(contact_candidates, cs.slave_nodes.shape[0], inputs=[cs, g, s.x],
-                      outputs=[cand, count, self.contact_overflow[k:k + 1]], device=m.device)
+                      outputs=[cand, count, self.contact_overflow[k:k + 1], ovf_nodes, ovf_count], device=m.device)
 
     def contact_forces(self, s: State) -> None:
         """Penalty contact forces of every interface (added to f and to the contact array fc)."""
@@ -183,7 +189,9 @@ class ExplicitSolver:
             wp.launch(contact_nodes_to_segments, n, inputs=[cs, cand, count] + common, outputs=outputs,
                       block_dim=CONTACT_BLOCK, device=m.device)
             # the nodes whose candidate list overflowed at the last rebuild (none: every thread returns at once)
-            wp.launch(contact_overflow_nodes, n, inputs=[cs, g, count] + common, outputs=outputs, device=m.device)
+            lanes = min(n, OVERFLOW_LANES)
+            wp.launch(contact_overflow_nodes, lanes, inputs=[cs, g, *self._overflowed[k], lanes] + common, outputs=outputs,
+                      device=m.device)
 
     def constraint_forces(self, s: State) -> None:
         """Penalty joints and spotwelds (node-pair springs, kernels/constraints.py)."""

@@ -262,11 +262,12 @@ def candidate_at(cs: ContactSurface, g: SegmentGrid, n: int, j: int, p: wp.vec3,
 
 @wp.kernel
 def contact_candidates(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.vec3d),
-                       cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int), overflow: wp.array(dtype=int)):
+                       cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int), overflow: wp.array(dtype=int),
+                       ovf_nodes: wp.array(dtype=int), ovf_count: wp.array(dtype=int)):
     """Broad phase, once per rebuild: the segments of every size class within that class's reach
     of each slave node (the cells a ball of the reach overlaps), at most cand.shape[1], in cell
-    order; a node with more gets the count -1 (the cycle then walks the grid for it) and counts
-    once in overflow."""
+    order; a node with more gets the count -1, joins the overflow list ovf_nodes[:ovf_count] (the
+    cycle walks the grid for those) and counts once in overflow (the run's total)."""
     i = wp.tid()
     n = cs.slave_nodes[i]
     p = wp.vec3(x[n] - cs.origin)
@@ -287,6 +288,7 @@ def contact_candidates(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.
                             c += 1
     if c > cap:
         wp.atomic_add(overflow, 0, 1)
+        ovf_nodes[wp.atomic_add(ovf_count, 0, 1)] = i
         c = -1
     cand_count[i] = c
 
@@ -421,11 +423,11 @@ def contact_nodes_to_segments(
     contact_response(cs, i, n, best, best_pen, best_nrm, best_w, mass, bc_mask, v, h, f, fc, slave_force, init_pen)
 
 
-@wp.kernel
-def contact_overflow_nodes(
+@wp.func
+def overflow_node_force(
     cs: ContactSurface,
     g: SegmentGrid,
-    cand_count: wp.array(dtype=int),
+    i: int,
     hex_failed: wp.array(dtype=int),
     sh_failed: wp.array(dtype=int),
     mass: wp.array(dtype=float),
@@ -438,12 +440,7 @@ def contact_overflow_nodes(
     slave_force: wp.array(dtype=wp.vec3),
     init_pen: wp.array(dtype=float),
 ):
-    """The same force for the slave nodes whose candidate list overflowed at the last rebuild
-    (cand_count -1): their segments come from walking the grid every cycle. A kernel of its
-    own, so that the common path keeps its registers (90 against 124 with the walk inlined)."""
-    i = wp.tid()
-    if cand_count[i] >= 0:
-        return
+    # the force of slave node i from the nearest penetrated segment found by walking the grid
     n, h, active = slave_start(cs, i, mass, dt, slave_force)
     if not active:
         return
@@ -466,3 +463,32 @@ def contact_overflow_nodes(
                             best, best_pen, best_nrm, best_w = nearer_segment(cs, s, xn, hs, hex_failed, sh_failed, x,
                                                                               best, best_pen, best_nrm, best_w)
     contact_response(cs, i, n, best, best_pen, best_nrm, best_w, mass, bc_mask, v, h, f, fc, slave_force, init_pen)
+
+
+@wp.kernel
+def contact_overflow_nodes(
+    cs: ContactSurface,
+    g: SegmentGrid,
+    ovf_nodes: wp.array(dtype=int),
+    ovf_count: wp.array(dtype=int),
+    lanes: int,
+    hex_failed: wp.array(dtype=int),
+    sh_failed: wp.array(dtype=int),
+    mass: wp.array(dtype=float),
+    bc_mask: wp.array(dtype=int),
+    x: wp.array(dtype=wp.vec3d),
+    v: wp.array(dtype=wp.vec3d),
+    dt: wp.array(dtype=float),
+    f: wp.array(dtype=wp.vec3),
+    fc: wp.array(dtype=wp.vec3),
+    slave_force: wp.array(dtype=wp.vec3),
+    init_pen: wp.array(dtype=float),
+):
+    """The same force for the slave nodes whose candidate list overflowed at the last rebuild
+    (the list ovf_nodes[:ovf_count]): their segments come from walking the grid every cycle.
+    ``lanes`` threads stride over the list (none overflowed: one small launch whose threads all
+    return). A kernel of its own, so that the common path keeps its registers."""
+    t = wp.tid()
+    for j in range(t, ovf_count[0], lanes):
+        overflow_node_force(cs, g, ovf_nodes[j], hex_failed, sh_failed, mass, bc_mask, x, v, dt, f, fc, slave_force,
+                            init_pen)
