@@ -10,6 +10,7 @@
 #   tube200 bench_cycle.py, the 200k tube with contact, per-kernel times
 #   variants bench_kernel_variants.py, 1M shells: block sizes, register caps (+ $VEXTRA: --extra N=F)
 #   regs    kernel_registers.py (registers per thread, as compiled there)
+#   hgcap   hashgrid_capture_check.py: do two wp.HashGrid builds replay correctly from one graph?
 #   tstart  truck_start.py: the fine linear track's first 3 ms on cuda (as is, without self
 #           contact, without graphs), per-part energies and failed welds to compare with the CPU's
 #   diverge truck_diverge.py: one cycle on cuda from each CPU state in diag/ (state_K.npz), then
@@ -41,6 +42,7 @@ for st in "$@"; do
     variants) timeout ${T_variants:-300} python3 benchmarks/bench_kernel_variants.py --n 1000000 \
               --only "base,block 256,block 64,maxreg 168/128,maxreg 128/256,maxreg 128/128,maxreg 96/128,${VONLY:-}" ${VEXTRA:-} ;;
     regs)   timeout 120 python3 benchmarks/kernel_registers.py ;;
+    hgcap)  timeout 120 python3 benchmarks/hashgrid_capture_check.py --device cuda:0 ;;
     tstart) timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 &&
             timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 --no-self-contact &&
             timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 --no-graph ;;
