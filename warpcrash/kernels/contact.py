@@ -5,9 +5,10 @@ decay from static to dynamic, viscous normal damping (VDC).
 Broad phase: a uniform hashed grid per segment size class over the segment centroids (SegmentGrid:
 cell keys, a radix sort, cell ranges), rebuilt every CONTACT_REBUILD_CYCLES cycles inside the
 captured cycle; each query reaches (segment size / 2 + contact thickness + margin). Our own grid,
-not wp.HashGrid: a CUDA graph that builds several wp.HashGrids copies every grid's descriptor from
-one static host variable at replay, so all of them become the last one built (Warp 1.19,
-native/hashgrid.cpp); docs/ARCHITECTURE.md. Narrow phase per slave node:
+not wp.HashGrid: Warp 1.19's device build (native/hashgrid.cpp) copies its descriptor from one
+static host variable with cudaMemcpyAsync, which a CUDA graph replays from that variable, so in a
+graph of several builds every grid would get the last one's descriptor (docs/ARCHITECTURE.md;
+benchmarks/hashgrid_capture_check.py checks it on a GPU). Narrow phase per slave node:
 the closest point on the nearest segment (two triangles), penetration h - |x - closest| for shells
 (two sided, h = half the thicknesses; continuous from the face over its edges), -d_n for solid
 faces (outward normal, node over the face). Force k p with
