@@ -21,7 +21,7 @@ import warp as wp
 
 from .kernels.beam import beam_forces
 from .kernels.constraints import joint_pair_forces, joint_stiffness_torques, spotweld_forces
-from .kernels.contact import (CONTACT_BLOCK, ContactSurface, SegmentGrid, contact_candidates, contact_nodes_to_segments,
+from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, contact_candidates, contact_nodes_to_segments,
                               contact_overflow_nodes, grid_cell_keys, grid_cell_ranges, segment_centroids)
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import SHELL_BLOCK, shell_bt_forces
@@ -88,6 +88,7 @@ class ExplicitSolver:
         self._centroids = []
         self._cands = []
         self._overflowed = []
+        self._fields = {}  # (id(State), interface): (that State, its ContactFields)
         self.contact_candidate_limit = CONTACT_CANDIDATES
         for c in model.contacts:
             self._grids.append(segment_grid(c, model.device))
@@ -183,15 +184,25 @@ class ExplicitSolver:
             return
         s.fc.zero_()
         for k, (cs, g, cen, (cand, count)) in enumerate(zip(self._surfaces, self._grids, self._centroids, self._cands)):
-            common = [s.failed, s.sh_failed, m.mass, m.bc_mask, s.x, s.v, s.dt]
-            outputs = [s.f, s.fc, s.contact_force[k], s.contact_init_pen[k]]
+            cf = self._contact_fields(s, k)
             n = cs.slave_nodes.shape[0]
-            wp.launch(contact_nodes_to_segments, n, inputs=[cs, cand, count] + common, outputs=outputs,
-                      block_dim=CONTACT_BLOCK, device=m.device)
+            wp.launch(contact_nodes_to_segments, n, inputs=[cs, cand, count, cf], block_dim=CONTACT_BLOCK, device=m.device)
             # the nodes whose candidate list overflowed at the last rebuild (none: every thread returns at once)
             lanes = min(n, OVERFLOW_LANES)
-            wp.launch(contact_overflow_nodes, lanes, inputs=[cs, g, *self._overflowed[k], lanes] + common, outputs=outputs,
-                      device=m.device)
+            wp.launch(contact_overflow_nodes, lanes, inputs=[cs, g, *self._overflowed[k], lanes, cf], device=m.device)
+
+    def _contact_fields(self, s: State, k: int) -> ContactFields:
+        """The ContactFields of State s for interface k (made once per State and interface)."""
+        key = (id(s), k)
+        owner, cf = self._fields.get(key, (None, None))
+        if owner is not s:
+            m = self.model
+            cf = ContactFields()
+            cf.hex_failed, cf.sh_failed, cf.mass, cf.bc_mask = s.failed, s.sh_failed, m.mass, m.bc_mask
+            cf.x, cf.v, cf.dt, cf.f, cf.fc = s.x, s.v, s.dt, s.f, s.fc
+            cf.slave_force, cf.init_pen = s.contact_force[k], s.contact_init_pen[k]
+            self._fields[key] = (s, cf)
+        return cf
 
     def constraint_forces(self, s: State) -> None:
         """Penalty joints and spotwelds (node-pair springs, kernels/constraints.py)."""

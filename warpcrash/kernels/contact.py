@@ -93,6 +93,25 @@ class ContactSurface:
     ignore: int
 
 
+@wp.struct
+class ContactFields:
+    """What a cycle's contact kernels read and add to: element failure flags (hex, shell), nodal
+    mass [kg] and BC mask, x [mm], v [mm/ms], dt [ms]; the nodal forces f and the contact forces fc
+    [kN]; per slave node of the interface its force [kN] and tolerated initial penetration [mm]."""
+
+    hex_failed: wp.array(dtype=int)
+    sh_failed: wp.array(dtype=int)
+    mass: wp.array(dtype=float)
+    bc_mask: wp.array(dtype=int)
+    x: wp.array(dtype=wp.vec3d)
+    v: wp.array(dtype=wp.vec3d)
+    dt: wp.array(dtype=float)
+    f: wp.array(dtype=wp.vec3)
+    fc: wp.array(dtype=wp.vec3)
+    slave_force: wp.array(dtype=wp.vec3)
+    init_pen: wp.array(dtype=float)
+
+
 @wp.kernel
 def segment_centroids(cs: ContactSurface, x: wp.array(dtype=wp.vec3d), centroid: wp.array(dtype=wp.vec3)):
     """Segment centres (float32, relative to the interface origin) for the broad phase."""
@@ -103,8 +122,7 @@ def segment_centroids(cs: ContactSurface, x: wp.array(dtype=wp.vec3d), centroid:
 
 
 @wp.func
-def segment_penetration(cs: ContactSurface, s: int, xn: wp.vec3d, hs: float, hex_failed: wp.array(dtype=int),
-                        sh_failed: wp.array(dtype=int), x: wp.array(dtype=wp.vec3d)):
+def segment_penetration(cs: ContactSurface, cf: ContactFields, s: int, xn: wp.vec3d, hs: float):
     # penetration of a node (half thickness hs) into segment s, the push direction and the
     # closest point's weights on the segment's nodes; pen <= 0: no contact (or an eroded segment)
     pen = float(-1.0)
@@ -114,17 +132,17 @@ def segment_penetration(cs: ContactSurface, s: int, xn: wp.vec3d, hs: float, hex
     el = cs.seg_elem[s]
     eroded = int(0)
     if el >= 0:
-        if sh_failed[el] != 0:
+        if cf.sh_failed[el] != 0:
             eroded = 1
-    elif hex_failed[-1 - el] != 0:
+    elif cf.hex_failed[-1 - el] != 0:
         eroded = 1
     if eroded != 0:
         return pen, dirn, wv
     # segment geometry relative to the slave node (float32 near the contact)
-    q0 = wp.vec3(x[cs.seg_nodes[s, 0]] - xn)
-    q1 = wp.vec3(x[cs.seg_nodes[s, 1]] - xn)
-    q2 = wp.vec3(x[cs.seg_nodes[s, 2]] - xn)
-    q3 = wp.vec3(x[cs.seg_nodes[s, 3]] - xn)
+    q0 = wp.vec3(cf.x[cs.seg_nodes[s, 0]] - xn)
+    q1 = wp.vec3(cf.x[cs.seg_nodes[s, 1]] - xn)
+    q2 = wp.vec3(cf.x[cs.seg_nodes[s, 2]] - xn)
+    q3 = wp.vec3(cf.x[cs.seg_nodes[s, 3]] - xn)
     nrm = wp.cross(q2 - q0, q3 - q1)
     ln = wp.length(nrm)
     if ln <= 0.0:
@@ -295,58 +313,42 @@ def contact_candidates(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.
 
 
 @wp.func
-def nearer_segment(cs: ContactSurface, s: int, xn: wp.vec3d, hs: float, hex_failed: wp.array(dtype=int),
-                   sh_failed: wp.array(dtype=int), x: wp.array(dtype=wp.vec3d),
+def nearer_segment(cs: ContactSurface, cf: ContactFields, s: int, xn: wp.vec3d, hs: float,
                    best: int, best_pen: float, best_nrm: wp.vec3, best_w: wp.vec4):
     # the deeper of the best segment so far and segment s (the first of equals stays)
-    pen, dirn, wv = segment_penetration(cs, s, xn, hs, hex_failed, sh_failed, x)
+    pen, dirn, wv = segment_penetration(cs, cf, s, xn, hs)
     if pen > best_pen:
         return s, pen, dirn, wv
     return best, best_pen, best_nrm, best_w
 
 
 @wp.func
-def contact_response(
-    cs: ContactSurface,
-    i: int,
-    n: int,
-    best: int,
-    best_pen: float,
-    best_nrm: wp.vec3,
-    best_w: wp.vec4,
-    mass: wp.array(dtype=float),
-    bc_mask: wp.array(dtype=int),
-    v: wp.array(dtype=wp.vec3d),
-    h: float,
-    f: wp.array(dtype=wp.vec3),
-    fc: wp.array(dtype=wp.vec3),
-    slave_force: wp.array(dtype=wp.vec3),
-    init_pen: wp.array(dtype=float),
-):
+def contact_response(cs: ContactSurface, cf: ContactFields, i: int, n: int, h: float, best: int, best_pen: float,
+                     best_nrm: wp.vec3, best_w: wp.vec4):
     # penalty force of slave node n (slave index i) against its nearest penetrated segment best,
     # shared by the segment's nodes with the closest point's weights. IGNORE = 1: the penetration
     # a node starts with (init_pen < 0: not yet measured) is tolerated and shrinks as the node
     # backs out; only penetration beyond it is pushed back (LS-DYNA *CONTACT card C IGNORE).
     if cs.ignore != 0:
-        if init_pen[i] < 0.0:
-            init_pen[i] = best_pen
-        elif best_pen < init_pen[i]:
-            init_pen[i] = best_pen
-        best_pen = best_pen - init_pen[i]
+        if cf.init_pen[i] < 0.0:
+            cf.init_pen[i] = best_pen
+        elif best_pen < cf.init_pen[i]:
+            cf.init_pen[i] = best_pen
+        best_pen = best_pen - cf.init_pen[i]
         if best_pen <= 0.0:
             return
     if best < 0:
         return
     # penalty stiffness: SOFT = 1 from the masses and the time step, SOFT = 0 from the bulk modulus
-    ms = mass[n]
+    ms = cf.mass[n]
     mm = float(0.0)
     fixed = int(0)
     vm = wp.vec3d()
     for k in range(4):
         nk = cs.seg_nodes[best, k]
-        mm += best_w[k] * mass[nk]
-        vm += v[nk] * wp.float64(best_w[k])
-        if best_w[k] > 0.0 and (bc_mask[nk] & 7) == 7:
+        mm += best_w[k] * cf.mass[nk]
+        vm += cf.v[nk] * wp.float64(best_w[k])
+        if best_w[k] > 0.0 and (cf.bc_mask[nk] & 7) == 7:
             fixed = 1
     meff = ms
     if mm > 0.0 and fixed == 0:  # a fixed segment acts as infinitely heavy
@@ -356,7 +358,7 @@ def contact_response(
         kpen = cs.seg_k[best]
         if cs.slave_k[i] > 0.0:
             kpen = wp.min(kpen, cs.slave_k[i])
-    vrel = wp.vec3(v[n] - vm)
+    vrel = wp.vec3(cf.v[n] - vm)
     vn_rel = wp.dot(vrel, best_nrm)
     # viscous damping of the normal relative velocity, VDC percent of critical 2 sqrt(k m*)
     fn = kpen * best_pen - 0.02 * cs.vdc * wp.sqrt(kpen * meff) * vn_rel
@@ -367,23 +369,22 @@ def contact_response(
     if mu > 0.0 and lt > 0.0 and fn > 0.0:
         ft = wp.min(mu * fn, meff * lt / h)
         F = F - ft * vt / lt
-    wp.atomic_add(f, n, F)
-    wp.atomic_add(fc, n, F)
+    wp.atomic_add(cf.f, n, F)
+    wp.atomic_add(cf.fc, n, F)
     for k in range(4):
         if best_w[k] != 0.0:
-            wp.atomic_sub(f, cs.seg_nodes[best, k], best_w[k] * F)
-            wp.atomic_sub(fc, cs.seg_nodes[best, k], best_w[k] * F)
-    slave_force[i] = F
+            wp.atomic_sub(cf.f, cs.seg_nodes[best, k], best_w[k] * F)
+            wp.atomic_sub(cf.fc, cs.seg_nodes[best, k], best_w[k] * F)
+    cf.slave_force[i] = F
 
 
 @wp.func
-def slave_start(cs: ContactSurface, i: int, mass: wp.array(dtype=float), dt: wp.array(dtype=float),
-                slave_force: wp.array(dtype=wp.vec3)):
+def slave_start(cs: ContactSurface, cf: ContactFields, i: int):
     # a slave node's force is cleared each cycle; it takes part when the step and its mass are positive
     n = cs.slave_nodes[i]
-    slave_force[i] = wp.vec3()
-    h = dt[1]
-    return n, h, h > 0.0 and mass[n] > 0.0
+    cf.slave_force[i] = wp.vec3()
+    h = cf.dt[1]
+    return n, h, h > 0.0 and cf.mass[n] > 0.0
 
 
 @wp.kernel
@@ -391,17 +392,7 @@ def contact_nodes_to_segments(
     cs: ContactSurface,
     cand: wp.array2d(dtype=int),
     cand_count: wp.array(dtype=int),
-    hex_failed: wp.array(dtype=int),
-    sh_failed: wp.array(dtype=int),
-    mass: wp.array(dtype=float),
-    bc_mask: wp.array(dtype=int),
-    x: wp.array(dtype=wp.vec3d),
-    v: wp.array(dtype=wp.vec3d),
-    dt: wp.array(dtype=float),
-    f: wp.array(dtype=wp.vec3),
-    fc: wp.array(dtype=wp.vec3),
-    slave_force: wp.array(dtype=wp.vec3),
-    init_pen: wp.array(dtype=float),
+    cf: ContactFields,
 ):
     """Penalty force on each slave node from its nearest penetrated candidate segment (the broad
     phase's list; a node whose list overflowed is left to contact_overflow_nodes)."""
@@ -409,43 +400,27 @@ def contact_nodes_to_segments(
     nc = cand_count[i]
     if nc < 0:
         return
-    n, h, active = slave_start(cs, i, mass, dt, slave_force)
+    n, h, active = slave_start(cs, cf, i)
     if not active:
         return
-    xn = x[n]
+    xn = cf.x[n]
     best = int(-1)
     best_pen = float(0.0)
     best_nrm = wp.vec3()
     best_w = wp.vec4()
     hs = cs.slave_half_thick[i]
     for j in range(nc):
-        best, best_pen, best_nrm, best_w = nearer_segment(cs, cand[i, j], xn, hs, hex_failed, sh_failed, x,
-                                                          best, best_pen, best_nrm, best_w)
-    contact_response(cs, i, n, best, best_pen, best_nrm, best_w, mass, bc_mask, v, h, f, fc, slave_force, init_pen)
+        best, best_pen, best_nrm, best_w = nearer_segment(cs, cf, cand[i, j], xn, hs, best, best_pen, best_nrm, best_w)
+    contact_response(cs, cf, i, n, h, best, best_pen, best_nrm, best_w)
 
 
 @wp.func
-def overflow_node_force(
-    cs: ContactSurface,
-    g: SegmentGrid,
-    i: int,
-    hex_failed: wp.array(dtype=int),
-    sh_failed: wp.array(dtype=int),
-    mass: wp.array(dtype=float),
-    bc_mask: wp.array(dtype=int),
-    x: wp.array(dtype=wp.vec3d),
-    v: wp.array(dtype=wp.vec3d),
-    dt: wp.array(dtype=float),
-    f: wp.array(dtype=wp.vec3),
-    fc: wp.array(dtype=wp.vec3),
-    slave_force: wp.array(dtype=wp.vec3),
-    init_pen: wp.array(dtype=float),
-):
+def overflow_node_force(cs: ContactSurface, g: SegmentGrid, cf: ContactFields, i: int):
     # the force of slave node i from the nearest penetrated segment found by walking the grid
-    n, h, active = slave_start(cs, i, mass, dt, slave_force)
+    n, h, active = slave_start(cs, cf, i)
     if not active:
         return
-    xn = x[n]
+    xn = cf.x[n]
     best = int(-1)
     best_pen = float(0.0)
     best_nrm = wp.vec3()
@@ -461,9 +436,9 @@ def overflow_node_force(
                     for j in range(g.cell_start[cell], g.cell_end[cell]):
                         s = candidate_at(cs, g, n, j, p, hs)
                         if s >= 0:
-                            best, best_pen, best_nrm, best_w = nearer_segment(cs, s, xn, hs, hex_failed, sh_failed, x,
-                                                                              best, best_pen, best_nrm, best_w)
-    contact_response(cs, i, n, best, best_pen, best_nrm, best_w, mass, bc_mask, v, h, f, fc, slave_force, init_pen)
+                            best, best_pen, best_nrm, best_w = nearer_segment(cs, cf, s, xn, hs, best, best_pen,
+                                                                              best_nrm, best_w)
+    contact_response(cs, cf, i, n, h, best, best_pen, best_nrm, best_w)
 
 
 @wp.kernel
@@ -473,17 +448,7 @@ def contact_overflow_nodes(
     ovf_nodes: wp.array(dtype=int),
     ovf_count: wp.array(dtype=int),
     lanes: int,
-    hex_failed: wp.array(dtype=int),
-    sh_failed: wp.array(dtype=int),
-    mass: wp.array(dtype=float),
-    bc_mask: wp.array(dtype=int),
-    x: wp.array(dtype=wp.vec3d),
-    v: wp.array(dtype=wp.vec3d),
-    dt: wp.array(dtype=float),
-    f: wp.array(dtype=wp.vec3),
-    fc: wp.array(dtype=wp.vec3),
-    slave_force: wp.array(dtype=wp.vec3),
-    init_pen: wp.array(dtype=float),
+    cf: ContactFields,
 ):
     """The same force for the slave nodes whose candidate list overflowed at the last rebuild
     (the list ovf_nodes[:ovf_count]): their segments come from walking the grid every cycle.
@@ -491,5 +456,4 @@ def contact_overflow_nodes(
     return). A kernel of its own, so that the common path keeps its registers."""
     t = wp.tid()
     for j in range(t, ovf_count[0], lanes):
-        overflow_node_force(cs, g, ovf_nodes[j], hex_failed, sh_failed, mass, bc_mask, x, v, dt, f, fc, slave_force,
-                            init_pen)
+        overflow_node_force(cs, g, cf, ovf_nodes[j])
