@@ -81,7 +81,7 @@ class ExplicitSolver:
         self.model = model
         n = max(model.element_count, 1)
         self.dt_partial = wp.zeros((n + DT_CHUNK - 1) // DT_CHUNK, dtype=float, device=model.device)  # one per block
-        self._graphs: dict[tuple[int, int], wp.Graph] = {}
+        self._graphs: dict[tuple[int, int, int], tuple[State, wp.Graph]] = {}  # (id(State), chunks, cycles)
         self._moving_walls = bool(len(model.wall_ids)) and bool((model.wall_mass.numpy() > 0.0).any())
         self._surfaces = [contact_surface(c) for c in model.contacts]  # per interface: its ContactSurface
         self._grids = []  # per interface: its SegmentGrid
@@ -312,11 +312,11 @@ class ExplicitSolver:
                 self._chunk(s, cycles)
             return
         key = (id(s), chunks, cycles)
-        g = self._graphs.get(key)
-        if g is None:
+        owner, g = self._graphs.get(key, (None, None))
+        if owner is not s:  # first use, or another State that took a freed one's id
             with wp.ScopedCapture(device=dev) as cap:
                 for _ in range(chunks):
                     self._chunk(s, cycles)
             g = cap.graph
-            self._graphs[key] = g
+            self._graphs[key] = (s, g)  # the State stays alive while its graph may be replayed
         wp.capture_launch(g)
