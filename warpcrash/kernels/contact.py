@@ -223,13 +223,21 @@ def axis_cells(x: float, r: float, w_inv: float, d: int):
 
 @wp.func
 def grid_query_bounds(g: SegmentGrid, k: int, p: wp.vec3, r: float):
-    # the cells of class k's grid that the ball (p, r) overlaps: lo..hi per axis
+    # the cells of class k's grid that the ball (p, r) overlaps: the first cell and the number of
+    # cells per axis (visited by query_cell, x fastest)
     w_inv = 1.0 / g.class_width[k]
     d = g.class_dim[k]
     x0, x1 = axis_cells(p[0], r, w_inv, d)
     y0, y1 = axis_cells(p[1], r, w_inv, d)
     z0, z1 = axis_cells(p[2], r, w_inv, d)
-    return wp.vec3i(x0, y0, z0), wp.vec3i(x1, y1, z1)
+    return wp.vec3i(x0, y0, z0), wp.vec3i(x1 - x0 + 1, y1 - y0 + 1, z1 - z0 + 1)
+
+
+@wp.func
+def query_cell(g: SegmentGrid, k: int, lo: wp.vec3i, span: wp.vec3i, t: int):
+    # the t-th of the query's span[0] x span[1] x span[2] cells (x fastest, then y, then z)
+    r = t / span[0]
+    return grid_cell_index(g, k, lo[0] + t % span[0], lo[1] + r % span[1], lo[2] + r / span[1])
 
 
 @wp.kernel
@@ -294,17 +302,15 @@ def contact_candidates(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.
     c = int(0)
     cap = cand.shape[1]
     for k in range(cs.class_count):
-        lo, hi = grid_query_bounds(g, k, p, g.class_width[k] + hs)
-        for iz in range(lo[2], hi[2] + 1):
-            for iy in range(lo[1], hi[1] + 1):
-                for ix in range(lo[0], hi[0] + 1):
-                    cell = grid_cell_index(g, k, ix, iy, iz)
-                    for j in range(g.cell_start[cell], g.cell_end[cell]):
-                        s = candidate_at(cs, g, n, j, p, hs)
-                        if s >= 0:
-                            if c < cap:
-                                cand[i, c] = s
-                            c += 1
+        lo, span = grid_query_bounds(g, k, p, g.class_width[k] + hs)
+        for t in range(span[0] * span[1] * span[2]):
+            cell = query_cell(g, k, lo, span, t)
+            for j in range(g.cell_start[cell], g.cell_end[cell]):
+                s = candidate_at(cs, g, n, j, p, hs)
+                if s >= 0:
+                    if c < cap:
+                        cand[i, c] = s
+                    c += 1
     if c > cap:
         wp.atomic_add(overflow, 0, 1)
         ovf_nodes[wp.atomic_add(ovf_count, 0, 1)] = i
@@ -428,16 +434,14 @@ def overflow_node_force(cs: ContactSurface, g: SegmentGrid, cf: ContactFields, i
     hs = cs.slave_half_thick[i]
     p = wp.vec3(xn - cs.origin)
     for k in range(cs.class_count):
-        lo, hi = grid_query_bounds(g, k, p, g.class_width[k] + hs)
-        for iz in range(lo[2], hi[2] + 1):
-            for iy in range(lo[1], hi[1] + 1):
-                for ix in range(lo[0], hi[0] + 1):
-                    cell = grid_cell_index(g, k, ix, iy, iz)
-                    for j in range(g.cell_start[cell], g.cell_end[cell]):
-                        s = candidate_at(cs, g, n, j, p, hs)
-                        if s >= 0:
-                            best, best_pen, best_nrm, best_w = nearer_segment(cs, cf, s, xn, hs, best, best_pen,
-                                                                              best_nrm, best_w)
+        lo, span = grid_query_bounds(g, k, p, g.class_width[k] + hs)
+        for t in range(span[0] * span[1] * span[2]):
+            cell = query_cell(g, k, lo, span, t)
+            for j in range(g.cell_start[cell], g.cell_end[cell]):
+                s = candidate_at(cs, g, n, j, p, hs)
+                if s >= 0:
+                    best, best_pen, best_nrm, best_w = nearer_segment(cs, cf, s, xn, hs, best, best_pen, best_nrm,
+                                                                      best_w)
     contact_response(cs, cf, i, n, h, best, best_pen, best_nrm, best_w)
 
 
