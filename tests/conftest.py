@@ -10,6 +10,22 @@ wp.config.kernel_cache_dir = os.environ.get("WARPCRASH_KERNEL_CACHE", os.path.jo
 wp.init()
 
 
+# The three long runs (linear track ~440 s, idle ~330 s, tube crush ~200 s on one core) would
+# set the suite's time if two of them met on one worker. With `--dist loadgroup` (the README's
+# command) each group goes to one worker as a whole: the linear track alone, idle and tube together;
+# they are collected first so that both workers start on them and share the short tests after.
+LONG_RUN_GROUPS = ("long_a", "long_b")
+
+
+def pytest_collection_modifyitems(config, items):
+    def rank(item):
+        m = item.get_closest_marker("xdist_group")
+        name = m.args[0] if m and m.args else m.kwargs.get("name") if m else None
+        return LONG_RUN_GROUPS.index(name) if name in LONG_RUN_GROUPS else len(LONG_RUN_GROUPS)
+
+    items.sort(key=rank)  # stable: the rest keep their order
+
+
 @pytest.fixture
 def device():
     """CPU by default (CI); WARPCRASH_TEST_DEVICE=cuda runs the same tests on a GPU."""

@@ -140,6 +140,7 @@ def test_loaded_tyre_on_the_road_keeps_its_energy(tmp_path):
     assert np.abs(g[:, 9] - g[:, 7]).max() < 0.1
 
 
+@pytest.mark.xdist_group("long_b")
 def test_idle_truck_settles_with_balanced_energy(tmp_path):
     """Seed test 4.1 on the coarse mesh (h = 150, no self contact: 19 ms per cycle with it on one
     CPU thread), gravity only, the first 1.0 s of the seed's 1.5 s (the full run takes ~4.5 min on
@@ -176,6 +177,7 @@ def test_idle_truck_settles_with_balanced_energy(tmp_path):
     assert g[window, 2].mean() < 0.1 * released
 
 
+@pytest.mark.xdist_group("long_a")
 def test_linear_track_keeps_straight_speed_and_stoppers(tmp_path):
     """Seed test 4.2 (CEN/TR 16303) on the coarse mesh (no self contact, as the idle test): the
     default truck at 100 km/h for 1.5 s on the rigid road with friction 0.3. Issue 9: 41.7 m

@@ -3,6 +3,7 @@ import os
 import sys
 
 import numpy as np
+import pytest
 
 from helpers import surface_crossings
 
@@ -10,6 +11,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "scenarios"))
 import tube_crush  # noqa: E402
 
 
+@pytest.mark.xdist_group("long_b")
 def test_square_tube_crush_force_and_folds(device):
     """50 x 50 x 1.5 mm tube (100 mm long on the CPU, 2.5 mm shells), sigma0 = 0.3 GPa, hit by a
     250 kg platen (moving rigid wall) at 10 m/s, single surface contact mu 0.2:
