@@ -396,3 +396,41 @@ def test_beam_mount_fails_at_its_plastic_strain(tmp_path, device):
     assert g[-1, names.index("eroded")] > 0.0
     late = g[:, 0] > 1.0  # the first 1 ms: the start of the prescribed motion dominates a tiny total
     assert np.all(np.abs(g[late, names.index("energy_ratio")] - 1.0) < 0.01)
+
+
+def test_beam_section_points_give_the_same_state_however_they_are_split_over_threads(monkeypatch):
+    """beam_section_stress runs one section point per thread on a GPU and runs of consecutive points
+    on the CPU (solver.BEAM_CPU_POINTS); a run may cross from one beam to the next. Two cantilevers
+    (box: 48 points, circle: 72) bent and pulled into plasticity and failure must give the same
+    state bit for bit with 1, 7 (runs crossing beams) and 64 points per thread: each point's
+    arithmetic and the resultants' summation order do not depend on the split."""
+    import warpcrash.solver as solver_mod
+
+    def mat(B):
+        B.add_material_piecewise_linear_plasticity(1, RHO, E, 0.3, sigy=0.25, etan=1.0, fail=0.05)
+
+    def model():
+        B, xs = beam_cantilever(5, L=100.0, shape="box", dims=(10.0, 20.0, 2.0), material=mat)
+        B.add_section_beam(2, "circle", (12.0,))
+        B.add_part(2, 2, 1)
+        ids = np.arange(101, 107)
+        B.add_nodes(ids, np.stack([xs, 0 * xs + 50.0, 0 * xs], 1))
+        B.add_beams(np.arange(101, 106), 2, np.stack([ids[:-1], ids[1:]], 1), np.array([0.0, 1.0, 0.0]))
+        B.add_spc([101], True, True, True, True, True, True)
+        B.add_curve(1, [0.0, 0.05, 1e6], [0.0, 1.0, 1.0])
+        B.add_prescribed_velocity([len(xs)], 3, 1, 5.0)  # box tip: bending
+        B.add_prescribed_velocity([106], 1, 1, 2.0)  # circle tip: pulled to failure
+        return B.finalize("cpu")
+
+    states = []
+    for per in (1, 7, 64):
+        monkeypatch.setattr(solver_mod, "BEAM_CPU_POINTS", per)
+        m = model()
+        sv = solver_mod.ExplicitSolver(m)
+        s = m.state()
+        sv.advance(s, 3000)
+        states.append({k: getattr(s, k).numpy().copy() for k in ("x", "omega", "bm_stress", "bm_eps_p", "bm_ie", "bm_torque", "bm_failed")})
+    assert states[0]["bm_eps_p"].max() > 0.05 and states[0]["bm_failed"].max() == 1  # the case is plastic and fails
+    for other in states[1:]:
+        for k, a in states[0].items():
+            assert np.array_equal(a, other[k]), k

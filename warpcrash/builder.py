@@ -988,6 +988,7 @@ class ModelBuilder:
         if nbm:
             bm_sp_offset[1:] = np.cumsum(part_sp_count[bm_part])[:-1]
         n_bm_sp = int(part_sp_count[bm_part].sum()) if nbm else 0
+        sp_beam = np.repeat(np.arange(nbm, dtype=np.int32), part_sp_count[bm_part]) if nbm else np.zeros(0, np.int32)
 
         # lumped masses: rho V / 8 per hex node, rho t A / 4 per shell node, rho A L / 2 per beam
         # node, *ELEMENT_MASS; rotational inertia for shell and beam nodes
@@ -1221,6 +1222,7 @@ class ModelBuilder:
             bm_part=arr(bm_part, int),
             bm_part_host=bm_part,
             bm_sp_offset=arr(bm_sp_offset, int),
+            bm_sp_beam=arr(sp_beam, int),
             bm_e2_0=arr(bm_e2.astype(np.float32), wp.vec3),
             bm_sp_count=n_bm_sp,
             part_sp_start=arr(part_sp_start, int),

@@ -196,6 +196,7 @@ class Model:
     bm_part: wp.array
     bm_part_host: np.ndarray
     bm_sp_offset: wp.array  # first row of this beam's section points in the sp arrays
+    bm_sp_beam: wp.array  # the beam of each section-point row (the inverse of bm_sp_offset)
     bm_e2_0: wp.array  # initial section y axis (unit, normal to the beam)
     bm_sp_count: int
     part_sp_start: wp.array  # first row of the part's section points in sec_y/sec_z/sec_w

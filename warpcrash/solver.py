@@ -2,7 +2,8 @@
 read, so it can be captured in a CUDA graph:
 
     forces   : clear f; hex_internal_forces; discrete_forces     (f^n, element dt)
-               shell_bt_forces; beam_forces
+               shell_bt_forces; beam_section_kinematics -> beam_section_stress
+               (per section point) -> beam_resultant_forces
     contact  : contact_nodes_to_segments; contact_overflow_nodes (penalty, per slave node)
     joints   : joint_pair_forces; spotweld_forces                (penalty pairs)
     time step: dt_block_min -> dt_finalize (tiled)               (dt^{n+1/2}, t^{n+1})
@@ -19,7 +20,8 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from .kernels.beam import beam_forces
+from .kernels.beam import BEAM_CPU_POINTS, BeamSections, beam_resultant_forces, beam_section_kinematics, beam_section_stress
+from .kernels.common import vec6
 from .kernels.constraints import joint_pair_forces, joint_stiffness_torques, spotweld_forces
 from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, contact_candidates, contact_nodes_to_segments,
                               contact_overflow_nodes, grid_cell_keys, grid_cell_ranges, segment_centroids)
@@ -61,6 +63,15 @@ def segment_grid(c, device) -> SegmentGrid:
     return g
 
 
+def beam_sections(m: Model) -> BeamSections:
+    """The beam kernels' view of a Model's beams and their sections."""
+    b = BeamSections()
+    b.nodes, b.part, b.sp_offset, b.sp_beam = m.bm_nodes, m.bm_part, m.bm_sp_offset, m.bm_sp_beam
+    for name in ("part_mat", "part_sp_start", "part_sp_count", "part_torsion_j", "part_shear_factor", "sec_y", "sec_z", "sec_w"):
+        setattr(b, name, getattr(m, name))
+    return b
+
+
 def contact_surface(c) -> ContactSurface:
     """The kernels' view of one contact interface (its arrays and *CONTACT card values)."""
     cs = ContactSurface()
@@ -90,6 +101,10 @@ class ExplicitSolver:
         self._overflowed = []
         self._fields = {}  # (id(State), interface): (that State, its ContactFields)
         self.contact_candidate_limit = CONTACT_CANDIDATES
+        if model.beam_count:  # beams: the sections' view, and per cycle the strain rates and point works
+            self._beams = beam_sections(model)
+            self._beam_rates = wp.zeros(model.beam_count, dtype=vec6, device=model.device)
+            self._beam_point_work = wp.zeros(model.bm_sp_count, dtype=float, device=model.device)
         for c in model.contacts:
             self._grids.append(segment_grid(c, model.device))
             self._centroids.append(wp.zeros(c.seg_nodes.shape[0], dtype=wp.vec3, device=model.device))
@@ -147,17 +162,17 @@ class ExplicitSolver:
                       inputs=[m.sh_nodes, s.sh_failed, m.pr_shells, m.pr_curve, m.pr_scale, m.curves, s.x, s.time],
                       outputs=[s.f_press], device=m.device)
         if m.beam_count:
-            wp.launch(
-                beam_forces,
-                m.beam_count,
-                inputs=[m.bm_nodes, m.bm_part, m.bm_sp_offset, m.part_mat, m.part_sp_start, m.part_sp_count,
-                        m.part_torsion_j, m.part_shear_factor, m.sec_y, m.sec_z, m.sec_w,
-                        m.mats, m.curves,
-                        s.x, s.v, s.omega, s.dt, off["beam"]],
-                outputs=[s.bm_e2, s.bm_stress, s.bm_eps_p, s.bm_torque, s.bm_ie, s.bm_failed,
-                         s.f, s.moment, s.elem_dt],
-                device=m.device,
-            )
+            b, rates, work = self._beams, self._beam_rates, self._beam_point_work
+            wp.launch(beam_section_kinematics, m.beam_count,
+                      inputs=[b, m.mats, s.x, s.v, s.omega, s.dt, off["beam"], s.bm_failed],
+                      outputs=[s.bm_e2, rates, s.elem_dt], device=m.device)
+            per = 1 if wp.get_device(m.device).is_cuda else BEAM_CPU_POINTS
+            wp.launch(beam_section_stress, (m.bm_sp_count + per - 1) // per,
+                      inputs=[b, m.mats, m.curves, s.dt, s.bm_failed, rates, per],
+                      outputs=[s.bm_stress, s.bm_eps_p, work], device=m.device)
+            wp.launch(beam_resultant_forces, m.beam_count,
+                      inputs=[b, m.mats, s.x, s.v, s.dt, rates, s.bm_e2, s.bm_stress, s.bm_eps_p, work],
+                      outputs=[s.bm_torque, s.bm_ie, s.bm_failed, s.f, s.moment], device=m.device)
 
     def rebuild_contact(self, s: State) -> None:
         """Broad phase (every CONTACT_REBUILD_CYCLES cycles): the segments sorted into their size

@@ -7,10 +7,16 @@ beam's E and G; torsion is elastic, T = G J theta'. The section frame (e1 along 
 the orientation vector or third node) is carried by the mean nodal rotation each cycle. Strain
 rates are taken on the mid-step geometry x^{n-1/2} = x^n - dt/2 v, forces on the frame at x^n.
 Reference: LS-DYNA Theory Manual, Hughes-Liu and Belytschko-Schwer beams.
+
+Three launches, so that the section points run in parallel (a thread per beam looping over its
+48-72 points left a truck's 12k beams at one block per SM, bound by latency):
+beam_section_kinematics (per beam: frame, generalized strain rates, dt) -> beam_section_stress
+(per section point: the J2 return) -> beam_resultant_forces (per beam: N, V, M, T over its points in
+a fixed order, nodal forces and moments).
 """
 import warp as wp
 
-from .common import BIG_DT, CurveTable
+from .common import BIG_DT, CurveTable, vec6
 from .materials import (
     LAW_PIECEWISE_LINEAR_PLASTICITY,
     LAW_RIGID,
@@ -27,6 +33,8 @@ from .materials import (
 )
 
 wp.set_module_options({"enable_backward": False})
+
+BEAM_CPU_POINTS = 64  # section points per thread of beam_section_stress on the CPU (1 on a GPU)
 
 
 @wp.func
@@ -66,56 +74,73 @@ def beam_point_return(
     return tr * sc, eps_p + dp
 
 
+@wp.struct
+class BeamSections:
+    """The beam kernels' view of a Model's beams and their parts' sections (one row per beam, per
+    part, per section point)."""
+
+    nodes: wp.array2d(dtype=int)  # (beams, 2)
+    part: wp.array(dtype=int)
+    sp_offset: wp.array(dtype=int)  # first section-point row of each beam
+    sp_beam: wp.array(dtype=int)  # the beam of each section-point row
+    part_mat: wp.array(dtype=int)
+    part_sp_start: wp.array(dtype=int)  # first row of the part's points in sec_y / sec_z / sec_w
+    part_sp_count: wp.array(dtype=int)
+    part_torsion_j: wp.array(dtype=float)
+    part_shear_factor: wp.array(dtype=float)
+    sec_y: wp.array(dtype=float)
+    sec_z: wp.array(dtype=float)
+    sec_w: wp.array(dtype=float)
+
+
+@wp.func
+def beam_is_active(b: BeamSections, mats: MaterialTable, bm_failed: wp.array(dtype=int), e: int):
+    # failed beams and rigid parts carry no element forces
+    return bm_failed[e] == 0 and mats.law[b.part_mat[b.part[e]]] != LAW_RIGID
+
+
+@wp.func
+def beam_axis(b: BeamSections, x: wp.array(dtype=wp.vec3d), e: int):
+    # current axis n1 -> n2 in float32 (relative positions)
+    return wp.vec3(x[b.nodes[e, 1]] - x[b.nodes[e, 0]])
+
+
+@wp.func
+def beam_mid_axis(b: BeamSections, x: wp.array(dtype=wp.vec3d), v: wp.array(dtype=wp.vec3d), e: int, h: float):
+    # the axis on the mid-step geometry x^{n-1/2} = x^n - dt/2 v^{n-1/2} (the strain increment's own
+    # configuration, as the shells and solids)
+    dv = wp.vec3(v[b.nodes[e, 1]] - v[b.nodes[e, 0]])
+    if h <= 0.0:
+        dv = wp.vec3()
+    return beam_axis(b, x, e) - (0.5 * h) * dv
+
+
 @wp.kernel
-def beam_forces(
-    bm_nodes: wp.array2d(dtype=int),
-    bm_part: wp.array(dtype=int),
-    bm_sp_offset: wp.array(dtype=int),
-    part_mat: wp.array(dtype=int),
-    part_sp_start: wp.array(dtype=int),
-    part_sp_count: wp.array(dtype=int),
-    part_torsion_j: wp.array(dtype=float),
-    part_shear_factor: wp.array(dtype=float),
-    sec_y: wp.array(dtype=float),
-    sec_z: wp.array(dtype=float),
-    sec_w: wp.array(dtype=float),
+def beam_section_kinematics(
+    b: BeamSections,
     mats: MaterialTable,
-    curves: CurveTable,
     x: wp.array(dtype=wp.vec3d),
     v: wp.array(dtype=wp.vec3d),
     omega: wp.array(dtype=wp.vec3),
     dt: wp.array(dtype=float),
     dt_offset: int,
-    # state
-    bm_e2: wp.array(dtype=wp.vec3),
-    bm_stress: wp.array(dtype=wp.vec3),
-    bm_eps_p: wp.array(dtype=float),
-    bm_torque: wp.array(dtype=float),
-    bm_ie: wp.array(dtype=wp.float64),
     bm_failed: wp.array(dtype=int),
     # outputs
-    f: wp.array(dtype=wp.vec3),
-    moment: wp.array(dtype=wp.vec3),
+    bm_e2: wp.array(dtype=wp.vec3),
+    rates: wp.array(dtype=vec6),
     elem_dt: wp.array(dtype=float),
 ):
-    """Section resultants N, V, M, T at x^n from v^{n-1/2}, omega^{n-1/2}; nodal forces and moments."""
+    """Section frame at x^n (e2 carried by the mean nodal rotation) and the generalized strain rates
+    (eps0, kappa_y, kappa_z, gamma_xy, gamma_xz, twist) on the mid-step geometry; dt = L / sqrt(E / rho)."""
     e = wp.tid()
-    if bm_failed[e] != 0:
+    if not beam_is_active(b, mats, bm_failed, e):
         elem_dt[dt_offset + e] = BIG_DT
         return
     h = dt[1]
-    n1 = bm_nodes[e, 0]
-    n2 = bm_nodes[e, 1]
-    part = bm_part[e]
-    m = part_mat[part]
-    law = mats.law[m]
-    if law == LAW_RIGID:  # rigid part: no element forces, no time step limit
-        elem_dt[dt_offset + e] = BIG_DT
-        return
-    E = mats.params[m, P_E]
-    G = shear_modulus(E, mats.params[m, P_NU])
-    rho = mats.params[m, P_RHO]
-    d = wp.vec3(x[n2] - x[n1])
+    n1 = b.nodes[e, 0]
+    n2 = b.nodes[e, 1]
+    m = b.part_mat[b.part[e]]
+    d = beam_axis(b, x, e)
     L = wp.length(d)
     e1 = d / L
     w1 = omega[n1]
@@ -124,33 +149,131 @@ def beam_forces(
     # carry the section axis with the mean rotation, then make it normal to the current axis
     e2o = bm_e2[e]
     e2r = e2o + h * wp.cross(wbar, e2o)
-    e2 = wp.normalize(e2r - wp.dot(e2r, e1) * e1)
-    e3 = wp.cross(e1, e2)
-    bm_e2[e] = e2
+    bm_e2[e] = wp.normalize(e2r - wp.dot(e2r, e1) * e1)
     dv = wp.vec3(v[n2] - v[n1])
     dw = w2 - w1
     if h <= 0.0:
         dv = wp.vec3()
         dw = wp.vec3()
         wbar = wp.vec3()
-    # generalized strain rates on the mid-step geometry x^{n-1/2} = x^n - dt/2 v (the increment's
-    # own configuration, as the shells and solids)
-    dm = d - (0.5 * h) * dv
+    dm = beam_mid_axis(b, x, v, e, h)
     Lm = wp.length(dm)
     e1m = dm / Lm
     e2m = wp.normalize(e2r - wp.dot(e2r, e1m) * e1m)
     e3m = wp.cross(e1m, e2m)
-    eps0 = wp.dot(dv, e1m) / Lm
-    kap_y = wp.dot(dw, e2m) / Lm
-    kap_z = wp.dot(dw, e3m) / Lm
-    twist = wp.dot(dw, e1m) / Lm
-    g_xy = wp.dot(dv, e2m) / Lm - wp.dot(wbar, e3m)
-    g_xz = wp.dot(dv, e3m) / Lm + wp.dot(wbar, e2m)
-    kappa = part_shear_factor[part]
+    rates[e] = vec6(
+        wp.dot(dv, e1m) / Lm,
+        wp.dot(dw, e2m) / Lm,
+        wp.dot(dw, e3m) / Lm,
+        wp.dot(dv, e2m) / Lm - wp.dot(wbar, e3m),
+        wp.dot(dv, e3m) / Lm + wp.dot(wbar, e2m),
+        wp.dot(dw, e1m) / Lm,
+    )
+    # axial wave: dt = L / sqrt(E / rho) (rotational inertia is scaled on the host not to govern)
+    elem_dt[dt_offset + e] = L / wp.sqrt(mats.params[m, P_E] / mats.params[m, P_RHO])
 
-    s0 = part_sp_start[part]
-    ns = part_sp_count[part]
-    off = bm_sp_offset[e]
+
+@wp.func
+def beam_point_stress(
+    b: BeamSections,
+    mats: MaterialTable,
+    curves: CurveTable,
+    h: float,
+    r: vec6,
+    kappa: float,
+    m: int,
+    row: int,
+    p: int,
+    bm_stress: wp.array(dtype=wp.vec3),
+    bm_eps_p: wp.array(dtype=float),
+    point_work: wp.array(dtype=float),
+):
+    # section point p (row of the part's section): de = (eps0 + z kappa_y - y kappa_z, k gamma_xy,
+    # k gamma_xz) dt, J2 return; its work per unit length with the unscaled shear rates (the
+    # resultants use V = int tau)
+    y = b.sec_y[row]
+    z = b.sec_z[row]
+    wt = b.sec_w[row]
+    de = wp.vec3((r[0] + z * r[1] - y * r[2]) * h, kappa * r[3] * h, kappa * r[4] * h)
+    so = bm_stress[p]
+    sn, ep = beam_point_return(so, de, bm_eps_p[p], mats.law[m], m, mats, curves)
+    bm_stress[p] = sn
+    bm_eps_p[p] = ep
+    point_work[p] = wt * 0.5 * ((so[0] + sn[0]) * de[0] + (so[1] + sn[1]) * r[3] * h + (so[2] + sn[2]) * r[4] * h)
+
+
+@wp.kernel
+def beam_section_stress(
+    b: BeamSections,
+    mats: MaterialTable,
+    curves: CurveTable,
+    dt: wp.array(dtype=float),
+    bm_failed: wp.array(dtype=int),
+    rates: wp.array(dtype=vec6),
+    points_per_thread: int,
+    # state
+    bm_stress: wp.array(dtype=wp.vec3),
+    bm_eps_p: wp.array(dtype=float),
+    # output
+    point_work: wp.array(dtype=float),
+):
+    """The section points' J2 returns and works, points_per_thread consecutive rows per thread (1 on
+    a GPU; on the CPU a beam's data is then read once for its run of points)."""
+    t = wp.tid()
+    h = dt[1]
+    n = bm_stress.shape[0]
+    e_cur = int(-1)
+    active = bool(False)
+    r = vec6()
+    kappa = float(0.0)
+    m = int(0)
+    row0 = int(0)
+    for q in range(points_per_thread):
+        p = t * points_per_thread + q
+        if p < n:
+            e = b.sp_beam[p]
+            if e != e_cur:
+                e_cur = e
+                active = beam_is_active(b, mats, bm_failed, e)
+                part = b.part[e]
+                m = b.part_mat[part]
+                r = rates[e]
+                kappa = b.part_shear_factor[part]
+                row0 = b.part_sp_start[part] - b.sp_offset[e]
+            if active:
+                beam_point_stress(b, mats, curves, h, r, kappa, m, row0 + p, p, bm_stress, bm_eps_p, point_work)
+
+
+@wp.kernel
+def beam_resultant_forces(
+    b: BeamSections,
+    mats: MaterialTable,
+    x: wp.array(dtype=wp.vec3d),
+    v: wp.array(dtype=wp.vec3d),
+    dt: wp.array(dtype=float),
+    rates: wp.array(dtype=vec6),
+    bm_e2: wp.array(dtype=wp.vec3),
+    bm_stress: wp.array(dtype=wp.vec3),
+    bm_eps_p: wp.array(dtype=float),
+    point_work: wp.array(dtype=float),
+    # state
+    bm_torque: wp.array(dtype=float),
+    bm_ie: wp.array(dtype=wp.float64),
+    bm_failed: wp.array(dtype=int),
+    # outputs
+    f: wp.array(dtype=wp.vec3),
+    moment: wp.array(dtype=wp.vec3),
+):
+    """Section resultants N, V, M over the points in row order, T = T + G J twist dt; nodal forces
+    and moments from the power L (N eps0 + My kappa_y + Mz kappa_z + T twist + Vy gamma_xy + Vz gamma_xz)."""
+    e = wp.tid()
+    if not beam_is_active(b, mats, bm_failed, e):
+        return
+    h = dt[1]
+    part = b.part[e]
+    m = b.part_mat[part]
+    s0 = b.part_sp_start[part]
+    off = b.sp_offset[e]
     N = float(0.0)
     My = float(0.0)
     Mz = float(0.0)
@@ -159,39 +282,41 @@ def beam_forces(
     dE = float(0.0)
     fail = mats.params[m, P_FAIL]
     failed = int(0)
-    for k in range(ns):
-        y = sec_y[s0 + k]
-        z = sec_z[s0 + k]
-        wt = sec_w[s0 + k]
-        de = wp.vec3((eps0 + z * kap_y - y * kap_z) * h, kappa * g_xy * h, kappa * g_xz * h)
-        so = bm_stress[off + k]
-        sn, ep = beam_point_return(so, de, bm_eps_p[off + k], law, m, mats, curves)
-        bm_stress[off + k] = sn
-        bm_eps_p[off + k] = ep
-        if fail > 0.0 and ep >= fail:
+    for k in range(b.part_sp_count[part]):
+        y = b.sec_y[s0 + k]
+        z = b.sec_z[s0 + k]
+        wt = b.sec_w[s0 + k]
+        sn = bm_stress[off + k]
+        if fail > 0.0 and bm_eps_p[off + k] >= fail:
             failed = 1
         N += wt * sn[0]
         My += wt * z * sn[0]
         Mz -= wt * y * sn[0]
         Vy += wt * sn[1]
         Vz += wt * sn[2]
-        # work per unit length with the unscaled shear rates (forces below use V = int tau)
-        dE += wt * 0.5 * ((so[0] + sn[0]) * de[0] + (so[1] + sn[1]) * g_xy * h + (so[2] + sn[2]) * g_xz * h)
+        dE += point_work[off + k]
+    twist = rates[e][5]
+    G = shear_modulus(mats.params[m, P_E], mats.params[m, P_NU])
     T_old = bm_torque[e]
-    T = T_old + G * part_torsion_j[part] * twist * h
+    T = T_old + G * b.part_torsion_j[part] * twist * h
     bm_torque[e] = T
     dE += 0.5 * (T_old + T) * twist * h
 
-    # internal forces from the power L (N eps0 + My kap_y + Mz kap_z + T twist + Vy g_xy + Vz g_xz)
+    d = beam_axis(b, x, e)
+    L = wp.length(d)
+    e1 = d / L
+    e2 = bm_e2[e]
+    e3 = wp.cross(e1, e2)
     f2 = N * e1 + Vy * e2 + Vz * e3
     mb = My * e2 + Mz * e3 + T * e1
     ms = (0.5 * L) * (Vz * e2 - Vy * e3)
+    n1 = b.nodes[e, 0]
+    n2 = b.nodes[e, 1]
     wp.atomic_add(f, n1, f2)
     wp.atomic_sub(f, n2, f2)
     wp.atomic_add(moment, n1, mb - ms)
     wp.atomic_sub(moment, n2, mb + ms)
-    bm_ie[e] = bm_ie[e] + wp.float64(Lm * dE)
+    # on the mid-step length, as the strain rates
+    bm_ie[e] = bm_ie[e] + wp.float64(wp.length(beam_mid_axis(b, x, v, e, h)) * dE)
     if failed != 0:
         bm_failed[e] = 1
-    # axial wave: dt = L / sqrt(E / rho) (rotational inertia is scaled on the host not to govern)
-    elem_dt[dt_offset + e] = L / wp.sqrt(E / rho)
