@@ -394,7 +394,11 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
     cases within 1e-4 of the reach excused), once each, not its own. Then the rebuild is captured
     as a graph, the nodes are moved (one plate 7 mm sideways, out of the first bounding box, all jittered 0.5 mm) and the graph
     replayed: the lists must be those of the moved nodes. (A graph of several wp.HashGrid builds
-    gave every grid the last one's descriptor on CUDA: this test, run on a GPU, catches that.)"""
+    gave every grid the last one's descriptor on CUDA: this test, run on a GPU, catches that.)
+    The first build has no dt yet: every segment has its largest reach (half diagonal hd +
+    thickness offset + hd of motion margin). For the replay one node moves at 50 mm/ms and
+    dt = 1e-3 ms, so the margin is 4 x 10 cycles x dt x 50 = 2 mm: the 2 mm segments keep their
+    largest margin (hd 1.41), the 5 mm ones get 2 mm (hd 3.54), the 40 mm ones the floor 0.2 hd."""
     from warpcrash.solver import ExplicitSolver
     import warp as wp
 
@@ -418,10 +422,11 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
     slave = c.slave_nodes.numpy()
     hs = c.slave_half_thick.numpy()
     reach = c.seg_reach.numpy()
+    hd = c.seg_half_diag.numpy()
     origin = np.asarray(c.origin)
     cand, count = solver._cands[0]
 
-    def check(x):
+    def check(x, reach):
         cen = (x[seg].mean(axis=1) - origin).astype(np.float32)
         p = (x[slave] - origin).astype(np.float32)
         d2 = ((cen[None, :, :] - p[:, None, :]) ** 2).sum(axis=2)
@@ -437,12 +442,20 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
             assert set(np.nonzero(must[i])[0]) <= set(got) <= set(np.nonzero(allowed[i])[0]), f"slave {i}"
 
     solver.rebuild_contact(state)
-    check(x0)
+    check(x0, reach)
     with wp.ScopedCapture(device=device) as cap:
         solver.rebuild_contact(state)
     rng = np.random.default_rng(3)
     x1 = x0 + rng.uniform(-0.5, 0.5, x0.shape)
     x1[np.isin(model.node_ids, np.arange(1000, 1100)), 1] -= 7.0
     wp.copy(state.x, wp.array(x1, dtype=wp.vec3d, device=device))
+    v1 = np.zeros_like(x1)
+    v1[17] = (30.0, 0.0, 40.0)  # 50 mm/ms
+    wp.copy(state.v, wp.array(v1, dtype=wp.vec3d, device=device))
+    wp.copy(state.dt, wp.array(np.array([1e-3, 1e-3], np.float32), dtype=float, device=device))
     wp.capture_launch(cap.graph)
-    check(x1)
+    margin = 4.0 * 10 * 1e-3 * 50.0
+    assert abs(solver.contact_margin.numpy()[0] - margin) < 1e-5
+    check(x1, reach - hd + np.clip(margin, 0.2 * hd, hd))
+    hds = np.unique(hd.round(2))  # the case covers the clamp's three branches: largest, margin, floor
+    assert np.allclose(np.clip(margin, 0.2 * hds, hds), [1.41, 2.0, 5.657], atol=0.01)

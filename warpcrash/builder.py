@@ -1361,11 +1361,12 @@ class ModelBuilder:
             order = np.argsort(cls, kind="stable")
             seg, cls, diag = seg[order], cls[order], diag[order]
             half, two, elem, segk = ([np.concatenate(a)[order]] for a in (half, two, elem, segk))
-            # each segment's reach: half its diagonal (centroid to its farthest point), its thickness
-            # offset, and a margin of half a diagonal for the motion between broad-phase rebuilds
-            # (10 cycles: safe below ~5% of the wave speed, ~300 m/s relative in steel); a class's
-            # grid reaches as far as its farthest-reaching segment; the broad phase adds each slave
-            # node's own thickness offset (one thick beam must not widen every node's search)
+            # each segment's largest reach: half its diagonal (centroid to its farthest point), its
+            # thickness offset, and a motion margin of at most half a diagonal (10 cycles: safe
+            # below ~5% of the wave speed, ~300 m/s relative in steel); a class's grid reaches as
+            # far as its farthest-reaching segment; the broad phase adds each slave node's own
+            # thickness offset (one thick beam must not widen every node's search) and uses the
+            # margin the motion needs (kernels/contact.py: contact_margin_finalize)
             seg_reach = diag + half[0]
             class_start, class_count, class_radius = [], [], []
             for k in np.unique(cls):
@@ -1378,6 +1379,7 @@ class ModelBuilder:
                 cid=cid, kind=c["kind"], friction=c["friction"], sofscl=c["sofscl"],
                 class_start=class_start, class_count=class_count, class_radius=class_radius,
                 seg_reach=wp.array(seg_reach.astype(np.float32), dtype=float, device=d),
+                seg_half_diag=wp.array((0.5 * diag).astype(np.float32), dtype=float, device=d),
                 soft=c["soft"], fd=c["fd"], dc=c["dc"], vdc=c["vdc"], ignore=c.get("ignore", 0),
                 seg_k=wp.array((scale * c["sfm"] * np.concatenate(segk)).astype(np.float32), dtype=float, device=d),
                 slave_k=wp.array((scale * c["sfs"] * node_k[slave]).astype(np.float32), dtype=float, device=d),

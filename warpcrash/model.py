@@ -89,7 +89,8 @@ class ContactInterface:
     class_start: list = None  # first segment of each size class (segments stored class by class)
     class_count: list = None  # segments per size class
     class_radius: list = None  # reach of each size class [mm]
-    seg_reach: wp.array = None  # reach of each segment [mm] (its diagonal + thickness offsets)
+    seg_reach: wp.array = None  # largest reach of each segment [mm] (its diagonal + thickness offsets)
+    seg_half_diag: wp.array = None  # half of each segment's longer diagonal [mm]
 
     @property
     def radius(self) -> float:

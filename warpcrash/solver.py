@@ -24,7 +24,8 @@ from .kernels.beam import BEAM_CPU_POINTS, BeamSections, beam_resultant_forces, 
 from .kernels.common import vec6
 from .kernels.constraints import joint_pair_forces, joint_stiffness_torques, spotweld_forces
 from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, contact_candidates, contact_nodes_to_segments,
-                              contact_overflow_nodes, grid_cell_keys, grid_cell_ranges, segment_centroids)
+                              contact_overflow_nodes, grid_cell_keys, grid_cell_ranges, grid_query_radius, segment_centroids,
+                              SPEED_BLOCK, SPEED_CHUNK, contact_margin_finalize, node_speed_block_max)
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import SHELL_BLOCK, shell_bt_forces
 from .kernels.nodes import node_update
@@ -52,6 +53,11 @@ def segment_grid(c, device) -> SegmentGrid:
     for k, (start, n_k) in enumerate(zip(c.class_start, c.class_count)):
         seg_class[start:start + n_k] = k
     g.class_width = wp.array(np.asarray(c.class_radius, np.float32), dtype=float, device=device)
+    reach, hd = c.seg_reach.numpy(), c.seg_half_diag.numpy()
+    cls = [slice(start, start + n_k) for start, n_k in zip(c.class_start, c.class_count)]
+    g.class_core = wp.array(np.array([(reach[k] - hd[k]).max() for k in cls], np.float32), dtype=float, device=device)
+    g.class_half_diag = wp.array(np.array([hd[k].max() for k in cls], np.float32), dtype=float, device=device)
+    g.class_query = wp.clone(g.class_width)
     g.class_dim = wp.array(np.asarray(dims, np.int32), dtype=int, device=device)
     g.class_cell0 = wp.array(cell0[:-1], dtype=int, device=device)
     g.seg_class = wp.array(seg_class, dtype=int, device=device)
@@ -76,7 +82,7 @@ def contact_surface(c) -> ContactSurface:
     """The kernels' view of one contact interface (its arrays and *CONTACT card values)."""
     cs = ContactSurface()
     for name in ("slave_nodes", "slave_half_thick", "slave_k", "seg_nodes", "seg_half_thick", "seg_two_sided",
-                 "seg_elem", "seg_k", "seg_reach"):
+                 "seg_elem", "seg_k", "seg_reach", "seg_half_diag"):
         setattr(cs, name, getattr(c, name))
     cs.origin = wp.vec3d(*c.origin)
     cs.class_count = len(c.class_start)
@@ -113,6 +119,9 @@ class ExplicitSolver:
                                 wp.zeros(ns, dtype=int, device=model.device)))
             # the slave nodes that overflowed at the last rebuild, and how many
             self._overflowed.append((wp.zeros(ns, dtype=int, device=model.device), wp.zeros(1, dtype=int, device=model.device)))
+        # the broad phase's motion margin [mm], from the largest nodal speed at each rebuild
+        self._speed_partial = wp.zeros((model.node_count + SPEED_CHUNK - 1) // SPEED_CHUNK, dtype=float, device=model.device)
+        self.contact_margin = wp.zeros(1, dtype=float, device=model.device)
         # per interface: slave nodes that had more candidates than CONTACT_CANDIDATES (summed over rebuilds)
         self.contact_overflow = wp.zeros(max(len(model.contacts), 1), dtype=int, device=model.device)
 
@@ -179,6 +188,11 @@ class ExplicitSolver:
         class's grid cells by centroid, then each slave node's candidate segments within the
         reach, which the cycles until the next rebuild test."""
         m = self.model
+        nb = self._speed_partial.shape[0]
+        wp.launch_tiled(node_speed_block_max, dim=[nb], inputs=[s.v, m.node_count], outputs=[self._speed_partial],
+                        block_dim=SPEED_BLOCK, device=m.device)
+        wp.launch_tiled(contact_margin_finalize, dim=[1], inputs=[self._speed_partial, s.dt, CONTACT_REBUILD_CYCLES],
+                        outputs=[self.contact_margin], block_dim=SPEED_BLOCK, device=m.device)
         for k, (cs, g, cen, (cand, count)) in enumerate(zip(self._surfaces, self._grids, self._centroids, self._cands)):
             ns = cs.seg_nodes.shape[0]
             wp.launch(segment_centroids, ns, inputs=[cs, s.x], outputs=[cen], device=m.device)
@@ -186,7 +200,8 @@ class ExplicitSolver:
             wp.utils.radix_sort_pairs(g.keys, g.ids, ns, end_bit=max(int(g.cell_start.shape[0]).bit_length(), 1))
             g.cell_start.zero_()
             g.cell_end.zero_()
-            wp.launch(grid_cell_ranges, ns, inputs=[g, ns, cen, cs.seg_reach], device=m.device)
+            wp.launch(grid_cell_ranges, ns, inputs=[g, cs, ns, cen, self.contact_margin], device=m.device)
+            wp.launch(grid_query_radius, cs.class_count, inputs=[g, self.contact_margin], device=m.device)
             ovf_nodes, ovf_count = self._overflowed[k]
             ovf_count.zero_()
             wp.launch(contact_candidates, cs.slave_nodes.shape[0], inputs=[cs, g, s.x],

@@ -4,7 +4,10 @@ decay from static to dynamic, viscous normal damping (VDC).
 
 Broad phase: a uniform hashed grid per segment size class over the segment centroids (SegmentGrid:
 cell keys, a radix sort, cell ranges), rebuilt every CONTACT_REBUILD_CYCLES cycles inside the
-captured cycle; each query reaches (segment size / 2 + contact thickness + margin). Our own grid,
+captured cycle; each query reaches (segment size / 2 + contact thickness + margin), the margin
+4 x CONTACT_REBUILD_CYCLES x dt x the largest nodal speed at the rebuild (two nodes closing, and
+a factor 2 for speeds and dt growing until the next rebuild), kept between 0.2 and 1 half
+diagonal of the segment (the grid's cells are sized for the largest). Our own grid,
 not wp.HashGrid: Warp 1.19's device build (native/hashgrid.cpp) copies its descriptor from one
 static host variable with cudaMemcpyAsync, which a CUDA graph replays from that variable, so in a
 graph of several builds every grid would get the last one's descriptor (docs/ARCHITECTURE.md;
@@ -23,6 +26,10 @@ wp.set_module_options({"enable_backward": False})
 
 CONTACT_BLOCK = 128  # threads per block of contact_nodes_to_segments: at 90 registers per thread
 # (sm_90) an SM holds 20 warps of them, 16 in blocks of 256
+MARGIN_SAFETY = 4.0  # motion margin = MARGIN_SAFETY x cycles between rebuilds x dt x max nodal speed
+MARGIN_FLOOR = 0.2  # smallest margin, in half diagonals of the segment (from rest, contact kicks)
+SPEED_BLOCK = 256  # threads per block of node_speed_block_max
+SPEED_CHUNK = 4 * SPEED_BLOCK  # nodes per block
 
 
 @wp.func
@@ -69,7 +76,7 @@ class ContactSurface:
     """One contact interface as the kernels see it. Slave nodes: node index, shell offset [mm],
     SOFT = 0 stiffness [kN/mm] (0: the segment's). Segments (quads; triangles repeat a node): nodes,
     shell offset [mm] (0: solid face), two sided (1: shell), element (shell index, or -1 - hex
-    index), SOFT = 0 stiffness [kN/mm], broad-phase reach [mm]. The float32 broad-phase frame's
+    index), SOFT = 0 stiffness [kN/mm], largest broad-phase reach and half diagonal [mm]. The float32 broad-phase frame's
     origin [mm], the number of segment size classes, and the *CONTACT card values: SOFT, SOFSCL,
     static / dynamic friction, decay DC [ms/mm], VDC [% of critical], IGNORE."""
 
@@ -82,6 +89,7 @@ class ContactSurface:
     seg_elem: wp.array(dtype=int)
     seg_k: wp.array(dtype=float)
     seg_reach: wp.array(dtype=float)
+    seg_half_diag: wp.array(dtype=float)
     origin: wp.vec3d
     class_count: int
     soft: int
@@ -177,13 +185,17 @@ def segment_penetration(cs: ContactSurface, cf: ContactFields, s: int, xn: wp.ve
 @wp.struct
 class SegmentGrid:
     """Broad-phase grid of one interface, one hashed uniform grid per segment size class. Per
-    class: cell width [mm] (the class's reach), cells per axis (the grid wraps around), first cell
-    in the cell arrays. Per segment: its class, and (sorted by cell after a build) keys / ids, of
+    class: cell width [mm] (the class's largest reach), the largest reach without margin (half
+    diagonal + thickness offset) and half diagonal, the query radius of this rebuild (with its
+    motion margin), cells per axis (the grid wraps around), first cell in the cell arrays. Per segment: its class, and (sorted by cell after a build) keys / ids, of
     length 2 x segments for the radix sort, and per sorted slot the segment's centroid and reach
     (x, y, z, reach), so that a cell's segments are read from consecutive memory. Per cell: the
     range [start, end) of its segments in ids."""
 
     class_width: wp.array(dtype=float)
+    class_core: wp.array(dtype=float)
+    class_half_diag: wp.array(dtype=float)
+    class_query: wp.array(dtype=float)
     class_dim: wp.array(dtype=int)
     class_cell0: wp.array(dtype=int)
     seg_class: wp.array(dtype=int)
@@ -252,9 +264,66 @@ def grid_cell_keys(g: SegmentGrid, centroid: wp.array(dtype=wp.vec3)):
 
 
 @wp.kernel
-def grid_cell_ranges(g: SegmentGrid, n: int, centroid: wp.array(dtype=wp.vec3), seg_reach: wp.array(dtype=float)):
+def node_speed_block_max(v: wp.array(dtype=wp.vec3d), n: int, partial: wp.array(dtype=float)):
+    """partial[b] = max |v| over nodes [b SPEED_CHUNK, (b + 1) SPEED_CHUNK) (launch_tiled, SPEED_BLOCK
+    threads: strided coalesced reads, a tile max; no single-address atomic)."""
+    b, lane = wp.tid()
+    mx = float(0.0)
+    i = b * SPEED_CHUNK + lane
+    end = wp.min((b + 1) * SPEED_CHUNK, n)
+    while i < end:
+        mx = wp.max(mx, wp.length(wp.vec3(v[i])))
+        i += wp.block_dim()
+    mx = wp.tile_max(wp.tile(mx))[0]
+    if lane == 0:
+        partial[b] = mx
+
+
+@wp.kernel
+def contact_margin_finalize(partial: wp.array(dtype=float), dt: wp.array(dtype=float), cycles: int,
+                            margin: wp.array(dtype=float)):
+    """margin = MARGIN_SAFETY cycles dt max|v| [mm]: the relative motion the broad phase must cover
+    until its next rebuild; -1 before the first step (no dt yet: the largest reach is used). One block."""
+    _b, lane = wp.tid()
+    mx = float(0.0)
+    i = lane
+    while i < partial.shape[0]:
+        mx = wp.max(mx, partial[i])
+        i += wp.block_dim()
+    mx = wp.tile_max(wp.tile(mx))[0]
+    if lane == 0:
+        h = dt[1]
+        margin[0] = wp.where(h > 0.0, MARGIN_SAFETY * float(cycles) * h * mx, -1.0)
+
+
+@wp.func
+def segment_reach(cs: ContactSurface, s: int, margin: float):
+    # half diagonal + thickness offset + the motion margin, between MARGIN_FLOOR and 1 half
+    # diagonals (a negative margin: the largest reach)
+    hd = cs.seg_half_diag[s]
+    mg = hd
+    if margin >= 0.0:
+        mg = wp.clamp(margin, MARGIN_FLOOR * hd, hd)
+    return cs.seg_reach[s] - hd + mg
+
+
+@wp.kernel
+def grid_query_radius(g: SegmentGrid, margin: wp.array(dtype=float)):
+    """Per size class, the largest segment reach with this rebuild's margin (bounds segment_reach
+    over the class: the clamp is monotone in its bounds)."""
+    k = wp.tid()
+    hd = g.class_half_diag[k]
+    mg = hd
+    if margin[0] >= 0.0:
+        mg = wp.clamp(margin[0], MARGIN_FLOOR * hd, hd)
+    g.class_query[k] = wp.min(g.class_width[k], g.class_core[k] + mg)
+
+
+@wp.kernel
+def grid_cell_ranges(g: SegmentGrid, cs: ContactSurface, n: int, centroid: wp.array(dtype=wp.vec3),
+                     margin: wp.array(dtype=float)):
     """After the sort by key: each occupied cell's [start, end) in ids (cells zeroed before: empty),
-    and each sorted slot's segment centroid and reach."""
+    and each sorted slot's segment centroid and reach (with this rebuild's motion margin)."""
     i = wp.tid()
     c = g.keys[i]
     if i == 0:
@@ -267,14 +336,14 @@ def grid_cell_ranges(g: SegmentGrid, n: int, centroid: wp.array(dtype=wp.vec3), 
         g.cell_end[c] = i + 1
     s = g.ids[i]
     q = centroid[s]
-    g.pts[i] = wp.vec4(q[0], q[1], q[2], seg_reach[s])
+    g.pts[i] = wp.vec4(q[0], q[1], q[2], segment_reach(cs, s, margin[0]))
 
 
 @wp.func
 def candidate_at(cs: ContactSurface, g: SegmentGrid, n: int, j: int, p: wp.vec3, hs: float):
     # the segment in sorted slot j if it is a candidate of node n (else -1): its centroid within
-    # the segment's reach (half its diagonal, its thickness offset, half a diagonal of motion
-    # margin) plus the node's own thickness offset hs, and not one of n's own segments
+    # the segment's reach (half its diagonal, its thickness offset, the motion margin) plus the
+    # node's own thickness offset hs, and not one of n's own segments
     q = g.pts[j]
     r = q[3] + hs
     d = wp.vec3(q[0], q[1], q[2]) - p
@@ -302,7 +371,7 @@ def contact_candidates(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.
     c = int(0)
     cap = cand.shape[1]
     for k in range(cs.class_count):
-        lo, span = grid_query_bounds(g, k, p, g.class_width[k] + hs)
+        lo, span = grid_query_bounds(g, k, p, g.class_query[k] + hs)
         for t in range(span[0] * span[1] * span[2]):
             cell = query_cell(g, k, lo, span, t)
             for j in range(g.cell_start[cell], g.cell_end[cell]):
@@ -434,7 +503,7 @@ def overflow_node_force(cs: ContactSurface, g: SegmentGrid, cf: ContactFields, i
     hs = cs.slave_half_thick[i]
     p = wp.vec3(xn - cs.origin)
     for k in range(cs.class_count):
-        lo, span = grid_query_bounds(g, k, p, g.class_width[k] + hs)
+        lo, span = grid_query_bounds(g, k, p, g.class_query[k] + hs)
         for t in range(span[0] * span[1] * span[2]):
             cell = query_cell(g, k, lo, span, t)
             for j in range(g.cell_start[cell], g.cell_end[cell]):
