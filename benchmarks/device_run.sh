@@ -13,6 +13,7 @@
 #   hgcap   hashgrid_capture_check.py: do two wp.HashGrid builds replay correctly from one graph?
 #   tstart  truck_start.py: the fine linear track's first 3 ms on cuda (as is, without self
 #           contact, without graphs), per-part energies and failed welds to compare with the CPU's
+#   tstart1 the first of tstart's runs only (graphs, self contact): the quick look
 #   diverge truck_diverge.py: one cycle on cuda from each CPU state in diag/ (state_K.npz), then
 #           the fine linear track's first 1000 cycles with and without graphs, nodal states
 #           at checkpoints, compared there with diag/diverge_cpu.npz (the CPU's, where carried)
@@ -46,6 +47,7 @@ for st in "$@"; do
     tstart) timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 &&
             timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 --no-self-contact &&
             timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end 3.0 --no-graph ;;
+    tstart1) timeout ${T_tstart:-300} python3 benchmarks/truck_start.py --device cuda --end ${END_tstart:-3.0} ;;
     diverge) for f in diag/state_*[0-9].npz; do [ -f "$f" ] && timeout 200 python3 benchmarks/truck_diverge.py --restart "$f" --device cuda; done;
             timeout ${T_diverge:-300} python3 benchmarks/truck_diverge.py --device cuda --out "$OUT" &&
             timeout ${T_diverge:-300} python3 benchmarks/truck_diverge.py --device cuda --out "$OUT" --no-graph &&
