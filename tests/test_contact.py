@@ -459,3 +459,26 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
     check(x1, reach - hd + np.clip(margin, 0.2 * hd, hd))
     hds = np.unique(hd.round(2))  # the case covers the clamp's three branches: largest, margin, floor
     assert np.allclose(np.clip(margin, 0.2 * hds, hds), [1.41, 2.0, 5.657], atol=0.01)
+
+
+def test_broad_phase_margin_covers_prescribed_motion_that_has_not_started():
+    """A node at rest whose prescribed velocity will jump to 50 mm/ms (curve 0 -> 1 at t = 5 ms,
+    scale 50; components 30 and 40) must widen the margin before it moves: the margin is
+    4 x 10 cycles x dt x max(max |v|, the largest prescribed speed) = 2 mm at dt = 1e-3 ms."""
+    from warpcrash.solver import ExplicitSolver
+    import warp as wp
+
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+    ids = plate(b, 1, 4, 20.0, 0.0, 1, 1)
+    b.add_contact(1, "single_surface", parts=[1])
+    b.add_curve(7, [0.0, 5.0, 5.001, 100.0], [0.0, 0.0, 1.0, 1.0])
+    b.add_prescribed_velocity([int(ids[2, 2])], 1, 7, 30.0)
+    b.add_prescribed_velocity([int(ids[2, 2])], 3, 7, -40.0)
+    model = b.finalize("cpu")
+    solver = ExplicitSolver(model)
+    state = model.state()
+    wp.copy(state.dt, wp.array(np.array([1e-3, 1e-3], np.float32), dtype=float, device="cpu"))
+    solver.rebuild_contact(state)
+    assert np.abs(state.v.numpy()).max() == 0.0
+    assert abs(solver.contact_margin.numpy()[0] - 4.0 * 10 * 1e-3 * 50.0) < 1e-5

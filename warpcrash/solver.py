@@ -69,6 +69,20 @@ def segment_grid(c, device) -> SegmentGrid:
     return g
 
 
+def prescribed_speed_bound(m: Model) -> float:
+    """The largest speed any prescribed motion reaches at any time [mm/ms] (*BOUNDARY_PRESCRIBED_MOTION
+    on nodes and on rigid bodies' translations: |scale| x the curve's largest |value| per dof), so that
+    the broad phase's margin covers a motion that starts between two rebuilds."""
+    cs, cn, cy = m.curves.start.numpy(), m.curves.count.numpy(), m.curves.y.numpy()
+    cmax = np.array([np.abs(cy[a:a + n]).max() if n else 0.0 for a, n in zip(cs, cn)] + [0.0])
+    best = 0.0
+    for curve, scale in ((m.pm_curve.numpy(), m.pm_scale.numpy()), (m.rb.pm_curve.numpy()[:, :3], m.rb.pm_scale.numpy()[:, :3])):
+        comp = np.where(curve >= 0, np.abs(scale) * cmax[curve], 0.0)  # curve -1 reads the trailing 0
+        if comp.size:
+            best = max(best, float(np.sqrt((comp ** 2).sum(axis=1)).max()))
+    return best
+
+
 def beam_sections(m: Model) -> BeamSections:
     """The beam kernels' view of a Model's beams and their sections."""
     b = BeamSections()
@@ -122,6 +136,7 @@ class ExplicitSolver:
         # the broad phase's motion margin [mm], from the largest nodal speed at each rebuild
         self._speed_partial = wp.zeros((model.node_count + SPEED_CHUNK - 1) // SPEED_CHUNK, dtype=float, device=model.device)
         self.contact_margin = wp.zeros(1, dtype=float, device=model.device)
+        self._prescribed_speed = prescribed_speed_bound(model) if model.contacts else 0.0
         # per interface: slave nodes that had more candidates than CONTACT_CANDIDATES (summed over rebuilds)
         self.contact_overflow = wp.zeros(max(len(model.contacts), 1), dtype=int, device=model.device)
 
@@ -191,7 +206,7 @@ class ExplicitSolver:
         nb = self._speed_partial.shape[0]
         wp.launch_tiled(node_speed_block_max, dim=[nb], inputs=[s.v, m.node_count], outputs=[self._speed_partial],
                         block_dim=SPEED_BLOCK, device=m.device)
-        wp.launch_tiled(contact_margin_finalize, dim=[1], inputs=[self._speed_partial, s.dt, CONTACT_REBUILD_CYCLES],
+        wp.launch_tiled(contact_margin_finalize, dim=[1], inputs=[self._speed_partial, self._prescribed_speed, s.dt, CONTACT_REBUILD_CYCLES],
                         outputs=[self.contact_margin], block_dim=SPEED_BLOCK, device=m.device)
         for k, (cs, g, cen, (cand, count)) in enumerate(zip(self._surfaces, self._grids, self._centroids, self._cands)):
             ns = cs.seg_nodes.shape[0]

@@ -5,7 +5,7 @@ decay from static to dynamic, viscous normal damping (VDC).
 Broad phase: a uniform hashed grid per segment size class over the segment centroids (SegmentGrid:
 cell keys, a radix sort, cell ranges), rebuilt every CONTACT_REBUILD_CYCLES cycles inside the
 captured cycle; each query reaches (segment size / 2 + contact thickness + margin), the margin
-4 x CONTACT_REBUILD_CYCLES x dt x the largest nodal speed at the rebuild (two nodes closing, and
+4 x CONTACT_REBUILD_CYCLES x dt x the largest nodal (or prescribed) speed at the rebuild (two nodes closing, and
 a factor 2 for speeds and dt growing until the next rebuild), kept between 0.2 and 1 half
 diagonal of the segment (the grid's cells are sized for the largest). Our own grid,
 not wp.HashGrid: Warp 1.19's device build (native/hashgrid.cpp) copies its descriptor from one
@@ -280,12 +280,13 @@ def node_speed_block_max(v: wp.array(dtype=wp.vec3d), n: int, partial: wp.array(
 
 
 @wp.kernel
-def contact_margin_finalize(partial: wp.array(dtype=float), dt: wp.array(dtype=float), cycles: int,
-                            margin: wp.array(dtype=float)):
-    """margin = MARGIN_SAFETY cycles dt max|v| [mm]: the relative motion the broad phase must cover
-    until its next rebuild; -1 before the first step (no dt yet: the largest reach is used). One block."""
+def contact_margin_finalize(partial: wp.array(dtype=float), v_prescribed: float, dt: wp.array(dtype=float),
+                            cycles: int, margin: wp.array(dtype=float)):
+    """margin = MARGIN_SAFETY cycles dt max(max|v|, the largest prescribed speed) [mm]: the relative
+    motion the broad phase must cover until its next rebuild; -1 before the first step (no dt yet:
+    the largest reach is used). One block."""
     _b, lane = wp.tid()
-    mx = float(0.0)
+    mx = v_prescribed
     i = lane
     while i < partial.shape[0]:
         mx = wp.max(mx, partial[i])
