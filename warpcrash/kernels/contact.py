@@ -298,14 +298,20 @@ def contact_margin_finalize(partial: wp.array(dtype=float), v_prescribed: float,
 
 
 @wp.func
-def segment_reach(cs: ContactSurface, s: int, margin: float):
-    # half diagonal + thickness offset + the motion margin, between MARGIN_FLOOR and 1 half
-    # diagonals (a negative margin: the largest reach)
-    hd = cs.seg_half_diag[s]
+def motion_margin(margin: float, hd: float):
+    # this rebuild's motion margin for a half diagonal hd: between MARGIN_FLOOR and 1 half
+    # diagonals (a negative margin, before the first step: the largest)
     mg = hd
     if margin >= 0.0:
         mg = wp.clamp(margin, MARGIN_FLOOR * hd, hd)
-    return cs.seg_reach[s] - hd + mg
+    return mg
+
+
+@wp.func
+def segment_reach(cs: ContactSurface, s: int, margin: float):
+    # half diagonal + thickness offset + the motion margin
+    hd = cs.seg_half_diag[s]
+    return cs.seg_reach[s] - hd + motion_margin(margin, hd)
 
 
 @wp.kernel
@@ -313,11 +319,7 @@ def grid_query_radius(g: SegmentGrid, margin: wp.array(dtype=float)):
     """Per size class, the largest segment reach with this rebuild's margin (bounds segment_reach
     over the class: the clamp is monotone in its bounds)."""
     k = wp.tid()
-    hd = g.class_half_diag[k]
-    mg = hd
-    if margin[0] >= 0.0:
-        mg = wp.clamp(margin[0], MARGIN_FLOOR * hd, hd)
-    g.class_query[k] = wp.min(g.class_width[k], g.class_core[k] + mg)
+    g.class_query[k] = wp.min(g.class_width[k], g.class_core[k] + motion_margin(margin[0], g.class_half_diag[k]))
 
 
 @wp.kernel
