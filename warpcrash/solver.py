@@ -124,6 +124,7 @@ class ExplicitSolver:
         if model.beam_count:  # beams: the sections' view, and per cycle the strain rates and point works
             self._beams = beam_sections(model)
             self._beam_rates = wp.zeros(model.beam_count, dtype=vec6, device=model.device)
+            self._beam_mid_length = wp.zeros(model.beam_count, dtype=float, device=model.device)
             self._beam_point_work = wp.zeros(model.bm_sp_count, dtype=float, device=model.device)
         for c in model.contacts:
             self._grids.append(segment_grid(c, model.device))
@@ -186,16 +187,16 @@ class ExplicitSolver:
                       inputs=[m.sh_nodes, s.sh_failed, m.pr_shells, m.pr_curve, m.pr_scale, m.curves, s.x, s.time],
                       outputs=[s.f_press], device=m.device)
         if m.beam_count:
-            b, rates, work = self._beams, self._beam_rates, self._beam_point_work
+            b, rates, lm, work = self._beams, self._beam_rates, self._beam_mid_length, self._beam_point_work
             wp.launch(beam_section_kinematics, m.beam_count,
                       inputs=[b, m.mats, s.x, s.v, s.omega, s.dt, off["beam"], s.bm_failed],
-                      outputs=[s.bm_e2, rates, s.elem_dt], device=m.device)
+                      outputs=[s.bm_e2, rates, lm, s.elem_dt], device=m.device)
             per = 1 if wp.get_device(m.device).is_cuda else BEAM_CPU_POINTS
             wp.launch(beam_section_stress, (m.bm_sp_count + per - 1) // per,
                       inputs=[b, m.mats, m.curves, s.dt, s.bm_failed, rates, per],
                       outputs=[s.bm_stress, s.bm_eps_p, work], device=m.device)
             wp.launch(beam_resultant_forces, m.beam_count,
-                      inputs=[b, m.mats, s.x, s.v, s.dt, rates, s.bm_e2, s.bm_stress, s.bm_eps_p, work],
+                      inputs=[b, m.mats, s.x, s.dt, rates, lm, s.bm_e2, s.bm_stress, s.bm_eps_p, work],
                       outputs=[s.bm_torque, s.bm_ie, s.bm_failed, s.f, s.moment], device=m.device)
 
     def rebuild_contact(self, s: State) -> None:

@@ -105,16 +105,6 @@ def beam_axis(b: BeamSections, x: wp.array(dtype=wp.vec3d), e: int):
     return wp.vec3(x[b.nodes[e, 1]] - x[b.nodes[e, 0]])
 
 
-@wp.func
-def beam_mid_axis(b: BeamSections, x: wp.array(dtype=wp.vec3d), v: wp.array(dtype=wp.vec3d), e: int, h: float):
-    # the axis on the mid-step geometry x^{n-1/2} = x^n - dt/2 v^{n-1/2} (the strain increment's own
-    # configuration, as the shells and solids)
-    dv = wp.vec3(v[b.nodes[e, 1]] - v[b.nodes[e, 0]])
-    if h <= 0.0:
-        dv = wp.vec3()
-    return beam_axis(b, x, e) - (0.5 * h) * dv
-
-
 @wp.kernel
 def beam_section_kinematics(
     b: BeamSections,
@@ -128,10 +118,12 @@ def beam_section_kinematics(
     # outputs
     bm_e2: wp.array(dtype=wp.vec3),
     rates: wp.array(dtype=vec6),
+    mid_length: wp.array(dtype=float),
     elem_dt: wp.array(dtype=float),
 ):
-    """Section frame at x^n (e2 carried by the mean nodal rotation) and the generalized strain rates
-    (eps0, kappa_y, kappa_z, gamma_xy, gamma_xz, twist) on the mid-step geometry; dt = L / sqrt(E / rho)."""
+    """Section frame at x^n (e2 carried by the mean nodal rotation), the generalized strain rates
+    (eps0, kappa_y, kappa_z, gamma_xy, gamma_xz, twist) and the length on the mid-step geometry;
+    dt = L / sqrt(E / rho)."""
     e = wp.tid()
     if not beam_is_active(b, mats, bm_failed, e):
         elem_dt[dt_offset + e] = BIG_DT
@@ -156,8 +148,11 @@ def beam_section_kinematics(
         dv = wp.vec3()
         dw = wp.vec3()
         wbar = wp.vec3()
-    dm = beam_mid_axis(b, x, v, e, h)
+    # the mid-step geometry x^{n-1/2} = x^n - dt/2 v^{n-1/2} (the strain increment's own
+    # configuration, as the shells and solids)
+    dm = d - (0.5 * h) * dv
     Lm = wp.length(dm)
+    mid_length[e] = Lm
     e1m = dm / Lm
     e2m = wp.normalize(e2r - wp.dot(e2r, e1m) * e1m)
     e3m = wp.cross(e1m, e2m)
@@ -249,9 +244,9 @@ def beam_resultant_forces(
     b: BeamSections,
     mats: MaterialTable,
     x: wp.array(dtype=wp.vec3d),
-    v: wp.array(dtype=wp.vec3d),
     dt: wp.array(dtype=float),
     rates: wp.array(dtype=vec6),
+    mid_length: wp.array(dtype=float),
     bm_e2: wp.array(dtype=wp.vec3),
     bm_stress: wp.array(dtype=wp.vec3),
     bm_eps_p: wp.array(dtype=float),
@@ -317,6 +312,6 @@ def beam_resultant_forces(
     wp.atomic_add(moment, n1, mb - ms)
     wp.atomic_sub(moment, n2, mb + ms)
     # on the mid-step length, as the strain rates
-    bm_ie[e] = bm_ie[e] + wp.float64(wp.length(beam_mid_axis(b, x, v, e, h)) * dE)
+    bm_ie[e] = bm_ie[e] + wp.float64(mid_length[e] * dE)
     if failed != 0:
         bm_failed[e] = 1
