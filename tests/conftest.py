@@ -20,7 +20,7 @@ LONG_RUN_GROUPS = ("long_a", "long_b")
 def pytest_collection_modifyitems(config, items):
     def rank(item):
         m = item.get_closest_marker("xdist_group")
-        name = m.args[0] if m and m.args else m.kwargs.get("name") if m else None
+        name = (m.args[0] if m.args else m.kwargs.get("name")) if m else None
         return LONG_RUN_GROUPS.index(name) if name in LONG_RUN_GROUPS else len(LONG_RUN_GROUPS)
 
     items.sort(key=rank)  # stable: the rest keep their order
