@@ -520,3 +520,74 @@ def test_mass_scaled_shells_and_beams_reach_the_target_step_and_vibrate_slower(k
         B.add_damping_part_stiffness(1, 0.3 * dt0)
         solver, s = run_sampled(B.finalize(device), 10 * target, every=5)
         assert abs(float(s.dt.numpy()[1]) / step - 1.0) < 1e-4
+
+
+def cst_membrane_step_bound(P, E_, nu, rho, t):
+    """2 / omega_max of one constant-strain triangle (plane stress, lumped mass rho t A / 3 per
+    node): the element eigenvalue bound, below every mesh's stable step (Irons' theorem)."""
+    x, y = P[:, 0], P[:, 1]
+    A = 0.5 * ((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]))
+    b, c = np.array([y[1] - y[2], y[2] - y[0], y[0] - y[1]]), np.array([x[2] - x[1], x[0] - x[2], x[1] - x[0]])
+    Bm = np.zeros((3, 6))
+    Bm[0, 0::2], Bm[1, 1::2], Bm[2, 0::2], Bm[2, 1::2] = b, c, c, b
+    Bm /= 2.0 * A
+    D = E_ / (1.0 - nu * nu) * np.array([[1.0, nu, 0.0], [nu, 1.0, 0.0], [0.0, 0.0, 0.5 * (1.0 - nu)]])
+    K = t * A * Bm.T @ D @ Bm
+    return 2.0 / np.sqrt(np.linalg.eigvalsh(K / (rho * t * A / 3.0)).max())
+
+
+@pytest.mark.parametrize("shape", ["right", "equilateral"])
+def test_triangle_step_is_the_smallest_altitude_and_stable(shape, device):
+    """LS-DYNA's shell step L_s / c with L_s = (1 + beta) A / longest side, beta = 1 for triangles
+    (twice the quads' A / longest side: the triangle's smallest altitude). Independent check: each
+    triangle's step against its own element eigenvalue bound 2 / omega_max (numpy, CST membrane):
+    between 1.0 and 1.25 times it (the formula gives 1.08 for right and 1.21 for equilateral
+    triangles; the quads' A / longest side gives 1.14 for a square; A / longest side for triangles
+    was 0.54-0.60 of it, half the step). The bound is conservative for a mesh, so the run decides:
+    a free triangulated plate with random velocities at TSSFAC 0.9 keeps its total energy within
+    1% over 3000 cycles (an unstable step grows without bound). Both halves fail without the
+    triangles' mass in thirds: with a quarter per corner (the merged node n3 = n4 taking half) the
+    step 2 A / longest side ran away within 3000 cycles (checked)."""
+    nu, t = 0.3, 1.0
+    B = wc.ModelBuilder()
+    B.add_material_elastic(1, RHO, E, nu)
+    B.add_section_shell(1, t, nip=3)
+    B.add_part(1, 1, 1)
+    n, h = 6, 10.0
+    if shape == "right":
+        xy = np.array([[i * h, j * h] for j in range(n + 1) for i in range(n + 1)])
+    else:  # rows offset by half a side: equilateral triangles
+        xy = np.array([[(i + 0.5 * (j % 2)) * h, j * h * np.sqrt(3.0) / 2.0] for j in range(n + 1) for i in range(n + 1)])
+    gid = np.arange(len(xy)).reshape(n + 1, n + 1)
+    tris = []
+    for j in range(n):
+        for i in range(n):
+            a, b, c, d = gid[j, i], gid[j, i + 1], gid[j + 1, i + 1], gid[j + 1, i]
+            if shape == "equilateral" and j % 2 == 0:
+                tris += [[a, b, d], [b, c, d]]
+            else:
+                tris += [[a, b, c], [a, c, d]]
+    tris = np.array(tris)
+    B.add_nodes(np.arange(1, len(xy) + 1), np.column_stack([xy, np.zeros(len(xy))]))
+    B.add_shells(np.arange(1, len(tris) + 1), 1, np.column_stack([tris, tris[:, 2]]) + 1)
+    rng = np.random.default_rng(5)
+    v = rng.normal(0.0, 0.05, (len(xy), 3))
+    v -= v.mean(axis=0)
+    for i in range(len(xy)):
+        B.set_initial_velocity([i + 1], v[i])
+    B.controls.bulk_q1 = B.controls.bulk_q2 = 0.0
+    model = B.finalize(device)
+    bound = np.array([cst_membrane_step_bound(xy[tr], E, nu, RHO, t) for tr in tris])
+    m_third = np.zeros(len(xy))  # a third of each triangle's mass at each of its nodes
+    np.add.at(m_third, tris.ravel(), np.repeat(RHO * t * 0.5 * np.abs(np.cross(xy[tris[:, 1]] - xy[tris[:, 0]], xy[tris[:, 2]] - xy[tris[:, 0]])) / 3.0, 3))
+    assert np.allclose(model.node_mass_host, m_third, rtol=1e-6)
+    snaps = []
+    solver, s = run_sampled(model, 1e9, every=1, max_cycles=1)
+    ratio = s.elem_dt.numpy()[: len(tris)] / bound
+    assert ratio.min() >= 1.0 and ratio.max() <= 1.25, (ratio.min(), ratio.max())
+    for _ in range(300):
+        solver.advance(s, 10)
+        snaps.append(energy_snapshot(model, s))
+    e0 = 0.5 * float(np.sum(model.node_mass_host * np.einsum("ij,ij->i", v, v)))
+    assert max(sn.internal for sn in snaps) > 0.2 * e0
+    assert max(abs(sn.total / e0 - 1.0) for sn in snaps) < 0.01

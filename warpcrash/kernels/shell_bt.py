@@ -252,6 +252,8 @@ def shell_kinematics(
     c = wp.sqrt(E / (rho * (1.0 - nu * nu)))
     lmax = wp.max(wp.max(wp.length(p1 - p0), wp.length(p2 - p1)), wp.max(wp.length(p3 - p2), wp.length(p0 - p3)))
     Ls = A / lmax
+    if tri:
+        Ls = 2.0 * A / lmax  # LS-DYNA: L_s = (1 + beta) A / longest side, beta = 1 for triangles
     km = qm * E * t * A * bb / 8.0
     kw = qm * kappa * G * t * t * t * bb / 12.0
     kb = qm * E * t * t * t * A * bb / 192.0
@@ -274,7 +276,8 @@ def shell_kinematics(
     sh_hge[e] = sh_hge[e] + wp.float64(dHG)
 
     beta = sh.part_stiffness_damping[part]
-    # LS-DYNA shell dt: L_s / c, L_s = A / longest side, c = sqrt(E / (rho (1 - nu^2))); with
+    # LS-DYNA shell dt: L_s / c, L_s = A / longest side (2 A for triangles: the smallest altitude),
+    # c = sqrt(E / (rho (1 - nu^2))); with
     # stiffness damping (damping ratio z = beta c / L_s of the highest mode) times sqrt(1 + z^2) - z
     zd = beta * c / Ls
     elem_dt[dt_row] = Ls / c * (wp.sqrt(1.0 + zd * zd) - zd)
