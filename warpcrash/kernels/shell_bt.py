@@ -243,9 +243,6 @@ def shell_kinematics(
     )
 
     kappa = sh.part_shear_factor[part]
-    # hourglass: gamma = h - (h.x) B1 - (h.y) B2, h = (1, -1, 1, -1)
-    gam = hourglass_gamma(X, Y, B1, B2)
-    bb = wp.dot(B1, B1) + wp.dot(B2, B2)
     qm = sh.part_hg_coef[part]
     if tri:
         qm = 0.0
@@ -254,26 +251,30 @@ def shell_kinematics(
     Ls = A / lmax
     if tri:
         Ls = 2.0 * A / lmax  # LS-DYNA: L_s = (1 + beta) A / longest side, beta = 1 for triangles
-    km = qm * E * t * A * bb / 8.0
-    kw = qm * kappa * G * t * t * t * bb / 12.0
-    kb = qm * E * t * t * t * A * bb / 192.0
-    qd = vec5(wp.dot(gam, VX), wp.dot(gam, VY), wp.dot(gam, VZ), wp.dot(gam, WX), wp.dot(gam, WY))
-    kk = vec5(km, km, kw, kb, kb)
-    Hq = sh_hg[e]
-    dHG = float(0.0)
-    stiff = sh.part_hg_type[part] > 3
-    tau = Ls / c
-    for j in range(5):
-        if stiff:
-            q_old = Hq[j]
-            Hq[j] = q_old + kk[j] * qd[j] * h
-            dHG += 0.5 * (q_old + Hq[j]) * qd[j] * h
-        else:
-            qv = kk[j] * tau * qd[j]
-            dHG += 0.5 * (Hq[j] + qv) * qd[j] * h
-            Hq[j] = qv
-    sh_hg[e] = Hq  # the hourglass forces of this cycle (shell_nodal_forces reads them)
-    sh_hge[e] = sh_hge[e] + wp.float64(dHG)
+    if qm > 0.0:  # (triangles and parts without hourglass control keep sh_hg = 0)
+        # hourglass: gamma = h - (h.x) B1 - (h.y) B2, h = (1, -1, 1, -1)
+        gam = hourglass_gamma(X, Y, B1, B2)
+        bb = wp.dot(B1, B1) + wp.dot(B2, B2)
+        km = qm * E * t * A * bb / 8.0
+        kw = qm * kappa * G * t * t * t * bb / 12.0
+        kb = qm * E * t * t * t * A * bb / 192.0
+        qd = vec5(wp.dot(gam, VX), wp.dot(gam, VY), wp.dot(gam, VZ), wp.dot(gam, WX), wp.dot(gam, WY))
+        kk = vec5(km, km, kw, kb, kb)
+        Hq = sh_hg[e]
+        dHG = float(0.0)
+        stiff = sh.part_hg_type[part] > 3
+        tau = Ls / c
+        for j in range(5):
+            if stiff:
+                q_old = Hq[j]
+                Hq[j] = q_old + kk[j] * qd[j] * h
+                dHG += 0.5 * (q_old + Hq[j]) * qd[j] * h
+            else:
+                qv = kk[j] * tau * qd[j]
+                dHG += 0.5 * (Hq[j] + qv) * qd[j] * h
+                Hq[j] = qv
+        sh_hg[e] = Hq  # the hourglass forces of this cycle (shell_element_update reads them)
+        sh_hge[e] = sh_hge[e] + wp.float64(dHG)
 
     beta = sh.part_stiffness_damping[part]
     # LS-DYNA shell dt: L_s / c, L_s = A / longest side (2 A for triangles: the smallest altitude),
@@ -309,25 +310,34 @@ def shell_point_stress(
     s_old: vec6,
     eps_p: float,
 ):
-    # one integration point's plane-stress update; returns (sigma, eps_p, work) with work =
-    # (damping work, stress work, de_zz, failed): W_d = wt beta C:D : de, W_s = wt (s_old + s_new) : de / 2
+    # one integration point's plane-stress update; returns (sigma, eps_p, work, sf) with work =
+    # (damping work, stress work, de_zz, failed): W_d = wt beta C:D : de, W_s = wt (s_old + s_new) : de / 2,
+    # and sf = sigma + beta C : D, the stress the resultants integrate (the damping part not stored)
     z = 0.5 * t * zeta
     de, dem = shell_strain_increment(r, z, h, kappa)
     s_new, ep, fl, dz = plane_stress_update(law, m, mats, s_old, dem, eps_p, curves)
     wd = float(0.0)
+    sf = s_new
     if beta > 0.0 and h > 0.0:
-        sd = elastic_plane_stress(dem, mats.params[m, P_E], mats.params[m, P_NU]) * (beta / h)
+        sd = shell_damping_stress(m, mats, dem, h, beta)
         wd = wt * voigt_double_dot(sd, de)
-    return s_new, ep, vec4(wd, wt * 0.5 * voigt_double_dot(s_old + s_new, de), dz, float(fl))
+        sf = s_new + sd
+    return s_new, ep, vec4(wd, wt * 0.5 * voigt_double_dot(s_old + s_new, de), dz, float(fl)), sf
+
+
+@wp.func
+def shell_damping_stress(m: int, mats: MaterialTable, dem: vec6, h: float, beta: float):
+    # Rayleigh stiffness damping stress beta C : D, D = de / h (*DAMPING_PART_STIFFNESS)
+    return elastic_plane_stress(dem, mats.params[m, P_E], mats.params[m, P_NU]) * (beta / h)
 
 
 @wp.func
 def shell_force_stress(m: int, mats: MaterialTable, r: shell_rates, zeta: float, t: float, h: float, kappa: float,
                        beta: float, s_new: vec6):
-    # the stress the resultants integrate: sigma plus Rayleigh stiffness damping beta C : D (not stored)
+    # the stress the resultants integrate, from a stored sigma (split path): sigma + beta C : D
     if beta > 0.0 and h > 0.0:
         de, dem = shell_strain_increment(r, 0.5 * t * zeta, h, kappa)
-        return s_new + elastic_plane_stress(dem, mats.params[m, P_E], mats.params[m, P_NU]) * (beta / h)
+        return s_new + shell_damping_stress(m, mats, dem, h, beta)
     return s_new
 
 
@@ -342,13 +352,11 @@ def shell_section_data(sh: ShellSections, mats: MaterialTable, sh_thick: wp.arra
 
 
 @wp.func
-def shell_add_point(NM: vec6, Q: wp.vec2, acc: wp.vec3, m: int, mats: MaterialTable, r: shell_rates, zeta: float,
-                    qw: float, t: float, h: float, kappa: float, beta: float, s_new: vec6, w: vec4):
+def shell_add_point(NM: vec6, Q: wp.vec2, acc: wp.vec3, zeta: float, qw: float, t: float, sf: vec6, w: vec4):
     # one point's share: N += wt sf, M += wt z sf, (Q_x, Q_y) += wt (sf_zx, sf_yz) (sf: the stress
     # with stiffness damping), acc = (work, thickness strain, failed) += (W_d + W_s, qw de_zz / 2, failed)
     wt = qw * 0.5 * t
     z = 0.5 * t * zeta
-    sf = shell_force_stress(m, mats, r, zeta, t, h, kappa, beta, s_new)
     return (NM + vec6(wt * sf[0], wt * sf[1], wt * sf[3], wt * z * sf[0], wt * z * sf[1], wt * z * sf[3]),
             Q + wp.vec2(wt * sf[5], wt * sf[4]),
             wp.vec3(acc[0] + w[0] + w[1], acc[1] + 0.5 * qw * w[2], wp.max(acc[2], w[3])))
@@ -442,11 +450,11 @@ def shell_bt_forces(
     Q = wp.vec2()
     acc = wp.vec3()
     for k in range(nip):
-        s_new, ep, w = shell_point_stress(law, m, mats, curves, r, sh.quad_z[ip0 + k], sh.quad_w[ip0 + k] * 0.5 * t, t, h,
-                                          kappa, beta, sh_stress[off + k], sh_eps_p[off + k])
+        s_new, ep, w, sf = shell_point_stress(law, m, mats, curves, r, sh.quad_z[ip0 + k], sh.quad_w[ip0 + k] * 0.5 * t, t,
+                                              h, kappa, beta, sh_stress[off + k], sh_eps_p[off + k])
         sh_stress[off + k] = s_new
         sh_eps_p[off + k] = ep
-        NM, Q, acc = shell_add_point(NM, Q, acc, m, mats, r, sh.quad_z[ip0 + k], sh.quad_w[ip0 + k], t, h, kappa, beta, s_new, w)
+        NM, Q, acc = shell_add_point(NM, Q, acc, sh.quad_z[ip0 + k], sh.quad_w[ip0 + k], t, sf, w)
     shell_element_update(sh, x, e, NM, Q, r[8], acc, sh_thick, sh_hg, sh_ie, sh_failed, f, moment)
 
 
@@ -520,8 +528,8 @@ def shell_point_stresses(
                 row0 = ip0 - off
             if active:
                 wt = sh.quad_w[row0 + p] * 0.5 * t
-                s_new, ep, w = shell_point_stress(law, m, mats, curves, r, sh.quad_z[row0 + p], wt, t, h, kappa, beta,
-                                                  sh_stress[p], sh_eps_p[p])
+                s_new, ep, w, sf = shell_point_stress(law, m, mats, curves, r, sh.quad_z[row0 + p], wt, t, h, kappa, beta,
+                                                      sh_stress[p], sh_eps_p[p])
                 sh_stress[p] = s_new
                 sh_eps_p[p] = ep
                 point_work[p] = w
@@ -556,6 +564,7 @@ def shell_resultant_forces(
     Q = wp.vec2()
     acc = wp.vec3()
     for k in range(nip):
-        NM, Q, acc = shell_add_point(NM, Q, acc, m, mats, r, sh.quad_z[ip0 + k], sh.quad_w[ip0 + k], t, h, kappa, beta,
-                                     sh_stress[off + k], point_work[off + k])
+        zeta = sh.quad_z[ip0 + k]
+        sf = shell_force_stress(m, mats, r, zeta, t, h, kappa, beta, sh_stress[off + k])
+        NM, Q, acc = shell_add_point(NM, Q, acc, zeta, sh.quad_w[ip0 + k], t, sf, point_work[off + k])
     shell_element_update(sh, x, e, NM, Q, r[8], acc, sh_thick, sh_hg, sh_ie, sh_failed, f, moment)
