@@ -10,7 +10,7 @@ wp.config.kernel_cache_dir = os.environ.get("WARPCRASH_KERNEL_CACHE", os.path.jo
 wp.init()
 
 
-# The three long runs (linear track ~440 s, idle ~330 s, tube crush ~200 s on one core) would
+# The three long runs (linear track ~400 s, idle ~340 s, tube crush ~110 s on one core) would
 # set the suite's time if two of them met on one worker. With `--dist loadgroup` (the README's
 # command) each group goes to one worker as a whole: the linear track alone, idle and tube together;
 # they are collected first so that both workers start on them and share the short tests after.

@@ -11,6 +11,23 @@ from warpcrash.vehicles.n2a_n3d import TruckParameters
 from warpcrash.vehicles.truck import GRAVITY, build_truck, preset, total_mass
 
 H = 150.0
+# The coarse linear track is mass-scaled (*CONTROL_TIMESTEP DT2MS = -16 us): the frame rails' 71 mm
+# flanges (13.2 us) and the engine mounts (13.7 us) set the coarse step, every other part starts at
+# 16.1 us or more; scaling those two to 16 us adds ~53 kg (0.55% of the truck, on the rails) and takes
+# the step from 11.86 to 14.4 us (18% fewer cycles: the suite's time). Its figures stay well inside the
+# limits either way (docstring). The idle run is not scaled: its flatbed sinks moved from 28.9 / 27.8
+# to 30.8 / 33.9 mm with it (the sprung mass still pitches over the averaging window). The fine truck
+# (the issue's runs, on the GPU) is not mass-scaled: the seed's 3 us step.
+COARSE_DT2MS = -0.016
+COARSE_ADDED_MASS = 0.006  # the bound on the added mass, a fraction of the total (measured 0.55%)
+
+
+def _mass_scaled(b):
+    b.controls.dt2ms = COARSE_DT2MS
+    model = b.finalize("cpu")
+    rep = mass_report(model)
+    assert 0.0 < rep["added_mass"] < COARSE_ADDED_MASS * rep["total"], rep["added_mass"]
+    return model
 
 
 def _built(params=None):
@@ -160,7 +177,8 @@ def test_idle_truck_settles_with_balanced_energy(tmp_path):
     issue) and total - external work within 1% of the external (pressure + gravity) work; the
     flatbed's measurement points (seed fig. 39: lead edge, above the rear axle) sink on average
     over 0.5-1.0 s between 10 and 40 mm (seed: 20-30 mm; the issue accepts 10-40 on the coarse
-    mesh); measured 28.8 and 27.8 mm (session 6; session 5: 28.9 and 27.7). The sprung mass
+    mesh); measured 28.9 and 27.8 mm (session 12; energy ratio 0.994-1.000, total - external 0.27%
+    of the external work; session 6: 28.8 and 27.8 mm, session 5: 28.9 and 27.7). The sprung mass
     still pitches at ~1 Hz (the seed's dampers give it 5-9% of critical), so 'at rest' is checked as a kinetic energy over 0.5-1.0 s below 10% of
     the potential energy the settling released (m g times the mean sink of the flatbed points)."""
     import os
@@ -172,7 +190,7 @@ def test_idle_truck_settles_with_balanced_energy(tmp_path):
     from warpcrash.io.results import read_csv
 
     b = idle.build(end_time=1000.0, self_contact=False)
-    model = b.finalize("cpu")
+    model = b.finalize("cpu")  # not mass-scaled: the sinks move with it (see COARSE_DT2MS)
     wc.simulate(model, str(tmp_path))
     _, g = read_csv(str(tmp_path / "glstat.csv"))
     assert g[-1, 0] > 999.0
@@ -197,10 +215,11 @@ def test_linear_track_keeps_straight_speed_and_stoppers(tmp_path):
     frame, cab and axle measurement point's y displacement), speed loss under 3% (the points' mean
     x velocity over the last 50 ms against 100 km/h; the front bumper's point too: it was a sideways
 mechanism once), and the suspension between its stoppers (the
-    stopper elements C and D carry no force: exactly 0 inside their gaps). Measured (session 6):
-    41.55 m, drift 16 (rear end) to 41 mm (cab, bumper), speed loss 0.35-0.45%, energy ratio
-    0.99998-1 (session 5: drift 23-49 mm). Takes ~7 min on one CPU thread (the suite spreads over
-    the cores with pytest-xdist)."""
+    stopper elements C and D carry no force: exactly 0 inside their gaps). Mass-scaled to a 14.4 us
+    step (COARSE_DT2MS, +0.55% mass). Measured (session 12): 41.54 m, drift 15 (rear end) to 31 mm
+    (cab, bumper), speed loss 0.26-0.48%, energy ratio 0.99997-1; without mass scaling 41.54 m,
+    24-43 mm, 0.35-0.49% (session 6: 41.55 m, 16-41 mm, 0.35-0.45%). Takes ~6 min on one CPU
+    thread (the suite spreads over the cores with pytest-xdist)."""
     import os
     import sys
 
@@ -210,7 +229,7 @@ mechanism once), and the suspension between its stoppers (the
     from warpcrash.io.results import read_csv
 
     b = linear_track.build(self_contact=False)
-    model = b.finalize("cpu")
+    model = _mass_scaled(b)
     wc.simulate(model, str(tmp_path))
     _, g = read_csv(str(tmp_path / "glstat.csv"))
     assert g[-1, 0] > 1499.0
