@@ -1025,7 +1025,8 @@ class ModelBuilder:
             E_s = mat_params[part_mat[sh_part], int(km.P_E)].astype(np.float64)
             nu_s = mat_params[part_mat[sh_part], int(km.P_NU)].astype(np.float64)
             side = np.stack([np.linalg.norm(P[:, (k + 1) % 4] - P[:, k], axis=1) for k in range(4)], axis=1).max(axis=1)
-            Ls = np.where(sh_nodes[:, 2] == sh_nodes[:, 3], 2.0, 1.0) * sh_area / side  # triangles: 2 A / longest side
+            tri_sh = sh_nodes[:, 2] == sh_nodes[:, 3]  # triangles (degenerate quads)
+            Ls = np.where(tri_sh, 2.0, 1.0) * sh_area / side  # triangles: 2 A / longest side
             # shell dt (shell_bt_forces): tau = L_s / c, c = sqrt(E / (rho (1 - nu^2))), with stiffness damping
             tau_sh = np.where(mat_law[part_mat[sh_part]] != 20, Ls / np.sqrt(E_s / (rho_sh * (1.0 - nu_s**2))), np.inf)
             sh_rho_scale = mass_scaling_factor(tau_sh, dt2ms, part_beta[sh_part])
@@ -1035,7 +1036,6 @@ class ModelBuilder:
             slots_part.append(np.repeat(sh_part, 4))
             # a quarter of the mass to each corner, a third for triangles (n3 = n4: slot 4 empty), as
             # LS-DYNA's C0 triangle: the merged node with half the mass halved the stable step
-            tri_sh = sh_nodes[:, 2] == sh_nodes[:, 3]
             slots_mass.append((m_sh[:, None] * np.where(tri_sh[:, None], [1 / 3, 1 / 3, 1 / 3, 0.0], 0.25)).reshape(-1))
             # lumped rotational inertia per node: m/4 (t^2 + A) / 12, raised where needed so that the
             # transverse-shear rotation mode (stiffness A kappa G t / 4 per node) stays at c / L_s,
