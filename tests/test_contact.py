@@ -336,6 +336,43 @@ def test_beam_nodes_are_single_surface_slaves(device):
     assert min(zmin) > 5.5 - 0.05 * 5.0
 
 
+def test_stiffener_outside_the_interface_gives_its_shell_nodes_no_offset(device):
+    """A 60 x 80 mm box beam welded along a row of a 5 mm shell plate's nodes (a cab floor's frame,
+    found in session 18: its nodes took the beam's 40 mm half size and penetrated their own
+    plate's neighbouring segments; on the fine truck that contact made 10 kJ in 30 ms). The beam's
+    part is not in the single surface, so the plate's nodes keep half the shell thickness (exact),
+    and the plate, vibrating freely in bending, never touches itself: no contact force at any
+    sampled cycle and a sliding energy of exactly 0. With the beam's part listed, its nodes take
+    its 40 mm (beam contact, as before)."""
+    def model(parts):
+        b = wc.ModelBuilder()
+        b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+        ids = plate(b, 1, 8, 40.0, 0.0, 1, 1, t=1.0)
+        b.add_section_beam(3, "box", (60.0, 80.0, 3.0))
+        b.add_part(3, 3, 1)
+        row = ids[:, 4]
+        b.add_beams(1000 + np.arange(8), 3, np.stack([row[:-1], row[1:]], 1), orientation=[(0.0, 0.0, 1.0)] * 8)
+        xy = np.linspace(0.0, 40.0, 9)
+        for i in range(9):  # first bending mode's shape: v_z = 1 mm/ms sin(pi x / L)
+            b.set_initial_velocity(list(ids[i]), (0.0, 0.0, float(np.sin(np.pi * xy[i] / 40.0))))
+        b.add_contact(1, "single_surface", parts=parts)
+        return b.finalize(device), ids, row
+
+    m, ids, row = model([1])
+    c = m.contacts[0]
+    half = dict(zip(c.slave_nodes.numpy().tolist(), c.slave_half_thick.numpy().tolist()))
+    rows = np.nonzero(np.isin(m.node_ids, row))[0]
+    assert all(half[int(k)] == 0.5 for k in rows)
+    fc = []
+    _, s = run_sampled(m, 0.2, every=10, sample=lambda s, t: fc.append(float(np.abs(s.fc.numpy()).max())))
+    assert max(fc) == 0.0 and float(s.contact_work.numpy().sum()) == 0.0
+    assert float(np.abs(s.v.numpy()[:, 2]).max()) > 0.1  # it did vibrate
+    m2, _, _ = model([1, 3])
+    c2 = m2.contacts[0]
+    half2 = dict(zip(c2.slave_nodes.numpy().tolist(), c2.slave_half_thick.numpy().tolist()))
+    assert all(half2[int(k)] == 40.0 for k in rows)
+
+
 def test_candidate_overflow_is_reported(tmp_path, device, monkeypatch):
     """The broad phase keeps CONTACT_CANDIDATES segments per slave node; a node with more walks
     the hash grid in the cycle instead, and the run says so (summary and a warning). With a limit

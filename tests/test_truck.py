@@ -60,9 +60,15 @@ def test_fine_truck_steps_at_the_seeds_3_us_without_mass_scaling():
     # mass scaling. The fine mesh (h = FINE_H = 18 mm, the GPU's; the parts that set the step at
     # STEP_PART_H = 20 mm) must step within 5% of it: the seed gives one digit; slivers in one part
     # (the session-10 flatbed: 2.03 us) fail it. Measured 2.96 us, with 166,783 elements (the issue:
-    # ~150k-200k).
-    m = build_truck(h=FINE_H, self_contact=False).builder.finalize("cpu")
+    # ~150k-200k). Every measurement point is a node that moves: it carries mass or belongs to a
+    # rigid body (session 18: the fine cab's point was a node of the windshield opening, in no
+    # element, and stood still).
+    T = build_truck(h=FINE_H, self_contact=False)
+    m = T.builder.finalize("cpu")
     assert 150_000 <= m.element_count <= 200_000, m.element_count
+    moves = (m.node_mass_host > 0.0) | (m.rb_node_body.numpy() >= 0)
+    idx = dict(zip(m.node_ids.tolist(), range(m.node_count)))
+    assert all(moves[idx[n]] for n in T.points.values()), {k: bool(moves[idx[n]]) for k, n in T.points.items()}
     assert m.added_mass_per_part.sum() == 0.0
     solver = wc.ExplicitSolver(m)
     s = m.state()
@@ -411,7 +417,7 @@ def test_seed_figures_from_result_files(tmp_path, capsys):
     rows.sort(key=lambda r: r[0])
     head = "time,node,x,y,z,vx,vy,vz,ax,ay,az\n"
     (tmp_path / "nodout.csv").write_text(head + "".join(",".join(f"{c:.9g}" for c in r) + "\n" for r in rows))
-    g = "\n".join(f"{tk},1e-3,0,0,0,0,0,0,0,0,{1.0 - 1e-4 * tk / 100.0},0,0" for tk in t)
+    g = "\n".join(f"{tk},1e-3,0,{10.0 * tk},0,0,{-0.5 * tk},0,0,0,{1.0 - 1e-4 * tk / 100.0},0,0" for tk in t)
     (tmp_path / "glstat.csv").write_text("time,dt,kinetic,internal,hourglass,damping,sliding,external_work,eroded,total,"
                                          "energy_ratio,added_mass,cycle\n" + g + "\n")
     from warpcrash.io.results import read_csv
@@ -426,4 +432,5 @@ def test_seed_figures_from_result_files(tmp_path, capsys):
     checks._main(["linear_track", str(tmp_path)])
     out = capsys.readouterr().out
     assert "largest suspension stopper force 1.5 kN" in out
+    assert "sliding energy -50.0 .. 0.0 J (-5.0% of the peak internal energy)" in out
     assert "energy ratio 0.99990 .. 0.99999" in out and "cab: travel 2.700 m" in out and "speed loss 2.80%" in out

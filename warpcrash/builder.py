@@ -1705,16 +1705,18 @@ class ModelBuilder:
                 np.maximum.at(half, sh_nodes.reshape(-1), np.repeat(0.5 * t, 4))
             return half
 
-        shell_half = node_half(sh_t)
-        if len(bm_nodes):
-            half_size = np.array([0.5 * max(self.sections[self.parts[int(p)].secid].get("dims", (0.0,))[:2])
-                                  if self.sections[self.parts[int(p)].secid]["kind"] == "beam" else 0.0 for p in part_ids])
-            beam_half = np.zeros(nn)
-            np.maximum.at(beam_half, bm_nodes.reshape(-1), np.repeat(half_size[bm_part], 2))
-        else:
-            beam_half = np.zeros(nn)
-        shell_half = np.maximum(shell_half, beam_half)
-        shell_half_single = np.maximum(node_half(sh_t_single), beam_half)
+        shell_half, shell_half_single = node_half(sh_t), node_half(sh_t_single)
+        half_size = np.array([0.5 * max(self.sections[self.parts[int(p)].secid].get("dims", (0.0,))[:2])
+                              if self.sections[self.parts[int(p)].secid]["kind"] == "beam" else 0.0 for p in part_ids])
+
+        def beam_half(pidx):
+            # half the section size of the beams of parts pidx (None: every beam) at their nodes; a
+            # beam outside the interface (a stiffener on a contact shell) gives its nodes no offset
+            half = np.zeros(nn)
+            if len(bm_nodes):
+                sel = np.ones(len(bm_part), bool) if pidx is None else np.isin(bm_part, pidx)
+                np.maximum.at(half, bm_nodes[sel].reshape(-1), np.repeat(half_size[bm_part[sel]], 2))
+            return half
         # SOFT = 0 stiffness of every shell and exterior solid face: K A / max diagonal (shells),
         # K A^2 / V (solids), K = E / (3 (1 - 2 nu)) the bulk modulus of the part's material
         bulk = np.zeros(len(part_ids))
@@ -1772,7 +1774,7 @@ class ModelBuilder:
                     s_sh, s_fa = surface(f"*CONTACT {cid}", slave_pidx, c.get("slave_segs"), "slave")
                     sh_sel, fa_sel = m_sh | s_sh, m_fa | s_fa
             capped = c["kind"] == "single_surface" and c.get("ssthk", 0) == 0
-            t_c, node_h = (sh_t_single, shell_half_single) if capped else (sh_t, shell_half)
+            t_c, shell_h = (sh_t_single, shell_half_single) if capped else (sh_t, shell_half)
             sh_i, fa_i = np.nonzero(sh_sel)[0], np.nonzero(fa_sel)[0]
             seg = np.concatenate([sh_nodes[sh_i].reshape(-1, 4), all_faces[fa_i].reshape(-1, 4)]).astype(np.int32)
             half = np.concatenate([0.5 * t_c[sh_i], np.zeros(len(fa_i))])
@@ -1786,10 +1788,13 @@ class ModelBuilder:
                 bpidx = slave_pidx + [part_index[p] for p in c["master"] or []] if sided else slave_pidx
                 beam_nodes = bm_nodes[np.isin(bm_part, bpidx)].reshape(-1) if len(bm_nodes) else np.zeros(0, np.int32)
                 slave = np.unique(np.concatenate([seg.reshape(-1), beam_nodes]))
+                node_h = np.maximum(shell_h, beam_half(bpidx))
             elif c["slave"] is None and c["parts"]:
                 slave = part_nodes(slave_pidx)
+                node_h = np.maximum(shell_h, beam_half(slave_pidx))
             else:
                 slave = np.arange(nn) if c["slave"] is None else node_index(c["slave"], f"*CONTACT {cid}")
+                node_h = np.maximum(shell_h, beam_half(None))
             # a node of the slave side is on side 0 (one on both sides too), the rest on side 1
             slave_side = np.zeros(0, np.int32)
             if sided:

@@ -32,6 +32,16 @@ def energy_ratio_range(glstat: np.ndarray) -> tuple:
     return float(glstat[1:, 10].min()), float(glstat[1:, 10].max())
 
 
+def sliding_energy_range(glstat: np.ndarray) -> tuple:
+    """min, max of glstat's sliding (contact interface) energy [J] and the most negative one as a
+    share of the peak internal energy: a contact that makes energy (initial penetrations, offsets
+    too thick for the mesh) shows as a negative sliding energy; LS-DYNA practice treats more than
+    ~10% of the internal energy as a defect of the model (session 18: -745 kJ against 720 kJ)."""
+    sl, ie = glstat[:, 6] + 0.0, glstat[:, 3]  # + 0.0: no "-0.0"
+    peak = float(np.abs(ie).max())
+    return float(sl.min()), float(sl.max()), (float(sl.min()) / peak if peak > 0.0 else 0.0)
+
+
 def flatbed_sink(nodout: np.ndarray, points: dict, t_from: float) -> dict:
     """Mean sink [mm] (z fall from the first row) of the flatbed points at t >= t_from."""
     out = {}
@@ -48,6 +58,8 @@ def track_figures(nodout: np.ndarray, points: dict, late_from: float, names=TRAC
     out = {}
     for name in names:
         r = point_rows(nodout, points[name])
+        if len(r) == 0:  # a point the run did not write (an older run's history nodes)
+            continue
         late = r[:, 0] >= late_from
         out[name] = dict(travel=float(r[0, 2] - r[-1, 2]), drift=float(np.abs(r[:, 3] - r[0, 3]).max()),
                          speed=float(-r[late, 5].mean()))
@@ -77,6 +89,9 @@ def _main(argv=None) -> None:
     t_end = float(g[-1, 0])
     lo, hi = energy_ratio_range(g)
     print(f"end time {t_end:.1f} ms, energy ratio {lo:.5f} .. {hi:.5f}")
+    s_lo, s_hi, share = sliding_energy_range(g)
+    print(f"sliding energy {s_lo:.1f} .. {s_hi:.1f} J ({share:+.1%} of the peak internal energy"
+          f"{'; the contact makes energy' if share < -0.1 else ''})")
     if a.test == "idle":
         for name, s in flatbed_sink(n, T.points, 0.5 * t_end).items():
             print(f"{name}: mean sink over {0.5 * t_end:.0f}-{t_end:.0f} ms {s:.1f} mm (seed 20-30)")

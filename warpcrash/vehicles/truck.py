@@ -493,8 +493,10 @@ def build_truck(params: TruckParameters | dict | None = None, h: float = 150.0, 
     for k, (xm, fy) in enumerate([(x, s) for x in (CAB_X[0] + 200.0, 0.5 * sum(CAB_X), CAB_X[1] - 100.0) for s in (-1, 1)]):
         target = np.array([xm, fy * yw, zc0])
         b.add_mass(eid_mass + k, M.nearest(floor, target), p["CABADMAS"] / 6.0)
-    T.points["cab"] = M.nearest(cab_nodes, np.array([CAB_X[0], 0.0, zc0 + CAB_HEIGHT]))
-    T.points["cab rear"] = M.nearest(cab_nodes, np.array([CAB_X[1], 0.0, zc0 + 0.5 * CAB_HEIGHT]))
+    # measurement points on nodes of cab shells (the box's nodes inside the windshield opening carry none)
+    cab_shell_nodes = [int(cab_nodes[i]) for i in sorted(cab_used)]
+    T.points["cab"] = M.nearest(cab_shell_nodes, np.array([CAB_X[0], 0.0, zc0 + CAB_HEIGHT]))
+    T.points["cab rear"] = M.nearest(cab_shell_nodes, np.array([CAB_X[1], 0.0, zc0 + 0.5 * CAB_HEIGHT]))
 
     # ---- front bumper on its reinforcement beam, welded to the rail front ends
     p_bmp = part("front bumper", "bumper", shell_sec(THICKNESS["bumper"]), mat("plastic", "plastic", m=PLASTIC), hg=hg)
