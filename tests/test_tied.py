@@ -231,3 +231,166 @@ def test_pressure_on_tied_slave_nodes_reaches_the_segments():
     dt = s.dt.numpy()
     t_v = t - 0.5 * float(dt[1])
     assert abs(abs(py) / (p * area * t_v) - 1.0) < 1e-3, (py, p * area * t_v)
+
+
+# ---- *CONTACT_TIED_..._TO_SURFACE_OFFSET (penalty form)
+
+GAP = 2.0  # [mm] bar B's end face from bar A's
+
+
+def _offset_bars(load: bool):
+    """Bar A (10 x 2 x 2 hexes, x 0..50) and bar B (15 x 3 x 3, x 50 + GAP .. 100 + GAP): B's
+    end face tied to A's across the gap by the _OFFSET form (16 slave nodes, tolerance 2.5 mm);
+    loaded and supported as _tied_bars (SIGMA on B's far end, A held at x = 0, symmetry planes,
+    mass damping), or free with B launched across A at 1 mm/ms."""
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, RHO, E, NU)
+    b.add_section_solid(1)
+    b.add_part(1, 1, 1)
+    b.add_part(2, 1, 1)
+    na, xa, _ = add_hex_block(b, 1, 10, 2, 2, (50.0, 10.0, 10.0))
+    nb, xb, gb = add_hex_block(b, 2, 15, 3, 3, (50.0, 10.0, 10.0), origin=(50.0 + GAP, 0.0, 0.0), first_node=1000,
+                               first_element=1000)
+    slaves = nb[gb[:, 0] == 0]
+    b.add_node_set(7, slaves)
+    b.add_tied_nodes_to_surface(1, {"set": 7}, master_parts=[1], tolerance=2.5, offset=True)
+    if load:
+        b.add_spc(na[np.isclose(xa[:, 0], 0.0)], True, False, False)
+        for dof, k in ((1, False), (2, True)):
+            held = np.concatenate([na[np.isclose(xa[:, dof], 0.0)], nb[np.isclose(xb[:, dof], 0.0)]])
+            b.add_spc(held, False, not k, k)
+        end = gb[:, 0] == 15
+        corners = (np.where(np.isin(gb[end, 1], (0, 3)), 1, 2) * np.where(np.isin(gb[end, 2], (0, 3)), 1, 2))
+        b.add_curve(9, [0.0, 0.02, 1e6], [0.0, 1.0, 1.0])
+        for nid, c in zip(nb[end], corners):
+            b.add_nodal_load([int(nid)], 1, 9, SIGMA * 100.0 / 9 / 4.0 * c)
+        b.controls.mass_damping = 160.0
+    else:
+        b.set_initial_velocity(nb, (0.0, 1.0, 0.0))
+    b.controls.end_time = 0.3
+    return b, na, nb, gb, slaves
+
+
+def test_offset_tie_carries_the_stress_across_its_gap(tmp_path):
+    """The _OFFSET (penalty) tie keeps the 2 mm gap (its slaves are not moved) and still passes
+    the whole load: after 0.5 ms (the springs' compliance slows the damped settling a little:
+    0.3 ms leaves 1.1e-3), A's reaction is the applied force (1e-3), B's stress beyond 1.5 bar widths of
+    the tie is SIGMA (0.5%, as the constraint form's), every slave stays off its segment point by
+    GAP plus a stretch (0.7-1.4% of it here), and those stretches carry the load by the penalty
+    law, sum k (g - GAP) = SIGMA A with k = 0.1 m* / dt^2 (1%).
+    Through a deck: *CONTACT_TIED_NODES_TO_SURFACE_OFFSET_ID, read back with the same springs."""
+    from warpcrash.io.keyword import read, write
+
+    b, na, nb, gb, slaves = _offset_bars(load=True)
+    m0 = b.finalize("cpu")
+    write(m0, str(tmp_path / "tied.k"))
+    assert "*CONTACT_TIED_NODES_TO_SURFACE_OFFSET_ID" in open(tmp_path / "tied.k").read()
+    model = read(str(tmp_path / "tied.k")).finalize("cpu")
+    assert model.tie_count == 0 and model.tpen_count == 16
+    assert np.allclose(model.tpen_d0.numpy(), m0.tpen_d0.numpy())
+    assert np.allclose(np.abs(model.tpen_d0.numpy()[:, 2]), GAP, atol=1e-5)  # the offset along the segment's normal
+    _, s = run_sampled(model, 0.5, every=50)
+    assert abs(-s.spc_force.numpy()[:, 0].sum() / (SIGMA * 100.0) - 1.0) < 1e-3
+    sxx = s.stress.numpy()[:, 0]
+    x0 = model.x0.numpy()
+    far = x0[model.hex_nodes.numpy()].mean(axis=1)[:, 0] > 50.0 + GAP + 15.0
+    assert np.max(np.abs(sxx[far] / SIGMA - 1.0)) < 0.005, (sxx[far].min(), sxx[far].max())
+    x = s.x.numpy()
+    sl, seg, w = model.tpen_slave.numpy(), model.tpen_seg.numpy(), model.tpen_w.numpy()
+    gap = x[sl, 0] - np.einsum("na,na->n", w, x[seg][:, :, 0])
+    assert np.all((gap > GAP) & (gap < 1.02 * GAP)), gap  # kept, stretched (the constraint form would close it)
+    # the stretches carry the load by the penalty law: sum k_j (gap_j - GAP) = SIGMA A (1%)
+    k = model.tpen_scale.numpy() * model.tpen_meff.numpy() / float(s.dt.numpy()[1]) ** 2
+    assert abs((k * (gap - GAP)).sum() / (SIGMA * 100.0) - 1.0) < 0.01
+
+
+def test_offset_tie_keeps_momentum_and_turns_its_offset_with_the_segment():
+    """Free bars, B launched across A (the _OFFSET tie drags A and shears): equal and opposite
+    forces, so the momentum sum is the initial one (1e-6). A rigid spin of two plates tied 3 mm
+    apart about an in-plane axis (1.2 rad): the offset turns with the master segment's axes, so the
+    springs stay slack (internal and sliding energy under 1e-4 of the kinetic; held in global
+    axes, the offset would stretch them by ~3 mm x 1.2) and B stays 3 mm off A (1e-3)."""
+    b, na, nb, gb, slaves = _offset_bars(load=False)
+    model = b.finalize("cpu")
+    m = model.node_mass_host
+    p0 = (m[:, None] * model.v0.numpy()).sum(axis=0)
+    rec = []
+    run_sampled(model, 0.3, every=20, sample=lambda s, t: rec.append((m[:, None] * s.v.numpy()).sum(axis=0)))
+    assert np.abs(np.array(rec) - p0).max() < 1e-6 * np.abs(p0).max()
+    assert np.abs(rec[-1][1] - p0[1]) < 1e-6 * p0[1]
+
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, RHO, E, NU)
+    for pid, n, size, z, first in ((1, 4, 40.0, 0.0, 1), (2, 2, 20.0, 3.0, 100)):
+        b.add_section_shell(pid, 1.0, nip=3)
+        b.add_part(pid, pid, 1)
+        xs = np.linspace(0.0, size, n + 1) + (20.0 - size / 2.0)
+        X, Y = np.meshgrid(xs, xs, indexing="ij")
+        ids = first + np.arange((n + 1) ** 2).reshape(n + 1, n + 1)
+        b.add_nodes(ids.ravel(), np.stack([X.ravel(), Y.ravel(), z + 0 * X.ravel()], 1))
+        b.add_shells(first + np.arange(n * n), pid, [[ids[i, j], ids[i + 1, j], ids[i + 1, j + 1], ids[i, j + 1]]
+                                                     for i in range(n) for j in range(n)])
+        if pid == 2:
+            plate_b = ids.ravel()
+    b.add_tied_nodes_to_surface(1, {"parts": [2]}, master_parts=[1], tolerance=3.5, offset=True)
+    allnodes = np.concatenate([1 + np.arange(25), plate_b])
+    b.set_initial_velocity(list(allnodes), (0.0, 0.0, 0.0), omega=(0.1, 0.0, 0.0), center=(20.0, 20.0, 1.0))
+    model = b.finalize("cpu")
+    assert model.tpen_count == 9
+    out = []
+
+    def sample(s, t):
+        e = energy_snapshot(model, s)
+        x = s.x.numpy()
+        ia, ib = np.isin(model.node_ids, 1 + np.arange(25)), np.isin(model.node_ids, plate_b)
+        nA = np.cross(x[ia][6] - x[ia][0], x[ia][1] - x[ia][0])  # plate A's normal
+        nA /= np.linalg.norm(nA)
+        out.append((e.internal + abs(e.sliding), e.kinetic, np.abs((x[ib] - x[ia][0]) @ nA), np.arccos(abs(nA[2])), t))
+
+    run_sampled(model, 12.0, every=200, sample=sample)
+    stored, kin, dist, angle, t = zip(*out)
+    assert max(stored) < 1e-4 * kin[0], (max(stored), kin[0])
+    assert np.abs(np.array(dist) / 3.0 - 1.0).max() < 1e-3
+    assert abs(angle[-1] / (0.1 * t[-1]) - 1.0) < 0.02  # the plates did turn, rigidly, by omega t (1.2 rad)
+
+
+def test_offset_tie_holds_a_plate_to_a_rigid_body(tmp_path):
+    """The penalty form may tie onto a rigid part (the constraint form refuses): a plate's edge
+    tied 2 mm off a free rigid plate launched at 1 mm/ms along x. Momentum is conserved (1e-6),
+    the plate comes along: after 2 ms it has moved with the rigid body (within 1% of its 2 mm
+    travel). Through a deck: *CONTACT_TIED_SHELL_EDGE_TO_SURFACE_OFFSET_ID with the reach as a
+    negative SST (LS-DYNA's rule), read back."""
+    from warpcrash.io.keyword import read, write
+
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, RHO, E, NU)
+    b.add_material_rigid(2, RHO)
+    for pid, mid, z, first in ((1, 2, 0.0, 1), (2, 1, 2.0, 100)):
+        b.add_section_shell(pid, 1.0, nip=3)
+        b.add_part(pid, pid, mid)
+        xs = np.linspace(0.0, 20.0, 3)
+        X, Y = np.meshgrid(xs, xs, indexing="ij")
+        ids = first + np.arange(9).reshape(3, 3)
+        b.add_nodes(ids.ravel(), np.stack([X.ravel(), Y.ravel(), z + 0 * X.ravel()], 1))
+        b.add_shells(first + np.arange(4), pid, [[ids[i, j], ids[i + 1, j], ids[i + 1, j + 1], ids[i, j + 1]]
+                                                 for i in range(2) for j in range(2)])
+    b.add_tied_shell_edge_to_surface(1, {"parts": [2]}, master_parts=[1], tolerance=2.5, offset=True)
+    b.set_initial_velocity(list(1 + np.arange(9)), (1.0, 0.0, 0.0))
+    write(b.finalize("cpu"), str(tmp_path / "rigid.k"))
+    deck = open(tmp_path / "rigid.k").read()
+    assert "*CONTACT_TIED_SHELL_EDGE_TO_SURFACE_OFFSET_ID" in deck
+    model = read(str(tmp_path / "rigid.k")).finalize("cpu")
+    assert model.tpen_count == 9 and model.rigid_count == 1
+    ib = np.isin(model.node_ids, 100 + np.arange(9))
+    x0 = model.x0.numpy()
+    rec = []
+
+    def sample(s, t):
+        mv = (model.node_mass_host[ib, None] * s.v.numpy()[ib]).sum(axis=0) + model.rigid.mass[0] * s.rb_vel.numpy()[0]
+        rec.append((mv, s.x.numpy()[ib, 0].mean() - x0[ib, 0].mean(), s.rb_com.numpy()[0][0] - model.rigid.com[0][0]))
+
+    run_sampled(model, 2.0, every=10, sample=sample)
+    p0 = model.rigid.mass[0] * 1.0
+    assert np.abs(np.array([r[0] for r in rec]) - [p0, 0.0, 0.0]).max() < 1e-6 * p0
+    _, ub, ua = rec[-1]
+    assert abs(ub - ua) < 0.01 * ua, (ub, ua)

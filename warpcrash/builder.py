@@ -865,16 +865,19 @@ class ModelBuilder:
         return cid
 
     def add_tied_shell_edge_to_surface(self, cid: int, slave_nodes, master_parts=None, master_segments=None,
-                                       tolerance: float = 0.0) -> int:
+                                       tolerance: float = 0.0, offset: bool = False, sfs: float = 1.0) -> int:
         """*CONTACT_TIED_SHELL_EDGE_TO_SURFACE (constraint form): as add_tied_nodes_to_surface, and
         the slave nodes' rotations are tied too (omega_s = sum N_k omega_k, their rotational
         inertia and moments carried by the segment's nodes): a shell edge tied onto a shell
         surface carries bending moments. The slave nodes and the master segments' nodes must have
-        rotational degrees of freedom (shells, beams)."""
-        return self.add_tied_nodes_to_surface(cid, slave_nodes, master_parts, master_segments, tolerance, rotations=True)
+        rotational degrees of freedom (shells, beams). ``offset``: the _OFFSET (penalty) form, as
+        add_tied_nodes_to_surface's: translations only, as LS-DYNA's."""
+        return self.add_tied_nodes_to_surface(cid, slave_nodes, master_parts, master_segments, tolerance,
+                                              rotations=not offset, offset=offset, sfs=sfs, shell_edge=True)
 
     def add_tied_nodes_to_surface(self, cid: int, slave_nodes, master_parts=None, master_segments=None,
-                                  tolerance: float = 0.0, rotations: bool = False) -> int:
+                                  tolerance: float = 0.0, rotations: bool = False, offset: bool = False, sfs: float = 1.0,
+                                  shell_edge: bool = False) -> int:
         """*CONTACT_TIED_NODES_TO_SURFACE (constraint form): each slave node (ids, {'set': sid}, or
         {'parts': [pid, ...]}: the nodes of those parts' elements)
         within ``tolerance`` [mm] of a master segment (shells and exterior solid faces of
@@ -883,10 +886,21 @@ class ModelBuilder:
         function weights): no gap, no penalty stiffness. Default tolerance (0): the larger of half
         the summed shell thicknesses (segment and node) and 5% of the segment's longest diagonal.
         Slave nodes out of reach stay free (a warning). The slave's rotation (shell node) is not
-        tied. Not for slave nodes with SPCs, prescribed motion or on rigid bodies, nor onto rigid parts."""
-        key = f"*CONTACT_TIED_{'SHELL_EDGE' if rotations else 'NODES'}_TO_SURFACE {cid}"
+        tied. Not for slave nodes with SPCs, prescribed motion or on rigid bodies, nor onto rigid parts.
+
+        ``offset`` (*CONTACT_TIED_NODES_TO_SURFACE_OFFSET, LS-DYNA's penalty form): the slave nodes
+        stay where they are and keep their offset from their closest points (in the segment's
+        corotational axes) through a spring k = 0.1 SFS m* / dt^2 (``sfs``: card 3 SFS); rotations
+        free; rigid parts, SPCs and nodes tied more than once are allowed; the spring's work is in
+        the sliding energy (kernels.constraints.tied_offset_forces)."""
+        edge = shell_edge or rotations
+        key = f"*CONTACT_TIED_{'SHELL_EDGE' if edge else 'NODES'}_TO_SURFACE{'_OFFSET' if offset else ''} {cid}"
         if tolerance < 0.0:
             raise InputError(f"{key}: tolerance {tolerance} must be >= 0")
+        if offset and rotations:
+            raise InputError(f"{key}: the _OFFSET (penalty) form ties translations only")
+        if not sfs > 0.0:
+            raise InputError(f"{key}: SFS {sfs} must be > 0")
         msegs = self._segments_of(master_segments, key)
         if not master_parts and msegs is None:
             raise InputError(f"{key}: needs master parts or a master segment set")
@@ -897,7 +911,8 @@ class ModelBuilder:
             if sl is None or not len(sl):
                 raise InputError(f"{key}: needs slave nodes")
         self.ties.append(dict(cid=cid, slave=sl, master=None if not master_parts else [int(p) for p in master_parts],
-                              master_segs=msegs, tolerance=float(tolerance), rotations=bool(rotations)))
+                              master_segs=msegs, tolerance=float(tolerance), rotations=bool(rotations), offset=bool(offset),
+                              sfs=float(sfs), shell_edge=bool(edge)))
         return cid
 
     def add_history_nodes(self, nids) -> None:
@@ -1497,7 +1512,7 @@ class ModelBuilder:
         from . import constraints as constraints_mod
 
         node_mass_dyn = node_mass  # the masses the cycle integrates (ties move slaves' to their segments)
-        ties = None
+        ties = tpen = None
         if self.ties:
             surface, all_faces, _, _ = self._surface_selector(sh_nodes, sh_part, hex_nodes, hex_part, node_index)
             node_mass_dyn = node_mass.copy()
@@ -1512,8 +1527,15 @@ class ModelBuilder:
 
             ties, notes = constraints_mod.build_ties(self, node_ids, xyz, v0, node_mass_dyn, inertia, bc_mask, pm_index, rbs,
                                                      node_index, part_index, surface, sh_nodes, sh_t, all_faces, part_nodes)
-            for note in notes:
+            tpen, notes_pen = constraints_mod.build_offset_ties(self, node_ids, xyz, node_mass_dyn, bc_mask, node_index, part_index,
+                                                                surface, sh_nodes, sh_t, all_faces, part_nodes, rbs)
+            for note in notes + notes_pen:
                 warnings.warn(note, stacklevel=2)
+            if ties is not None and tpen is not None:  # a massless constraint slave gives a penalty tie no stiffness
+                both = np.intersect1d(ties[0], np.concatenate([tpen[0], tpen[1].reshape(-1)]))
+                if len(both):
+                    raise InputError(f"*CONTACT_TIED_..._TO_SURFACE_OFFSET: node {int(node_ids[both[0]])} is a slave of a "
+                                     "constraint tie (no _OFFSET): tie it by one form only")
             x0_dev = wp.array(xyz, dtype=wp.vec3d, device=d)  # the slaves moved onto their segments
         cons = constraints_mod.build(self, xyz, node_mass_dyn, bc_mask, rbs, node_index, part_index, sh_nodes)
         if ties is not None:  # a massless slave would give a spring, joint or weld no stiffness and no step limit
@@ -1641,6 +1663,14 @@ class ModelBuilder:
             tie_w=arr(ties[2] if ties else np.zeros((0, 4), np.float32), wp.vec4),
             tie_rot=arr(ties[3] if ties else np.zeros(0, np.int32), int),
             tie_count=len(ties[0]) if ties else 0,
+            tpen_slave=arr(tpen[0] if tpen else np.zeros(0, np.int32), int),
+            tpen_seg=arr(tpen[1] if tpen else np.zeros((0, 4), np.int32), int),
+            tpen_w=arr(tpen[2] if tpen else np.zeros((0, 4), np.float32), wp.vec4),
+            tpen_d0=arr(tpen[3] if tpen else np.zeros((0, 3), np.float32), wp.vec3),
+            tpen_scale=arr(tpen[4] if tpen else np.zeros(0, np.float32), float),
+            tpen_meff=arr(tpen[5] if tpen else np.zeros(0, np.float32), float),
+            tpen_ids=tpen[6] if tpen else np.zeros(0, np.int64),
+            tpen_count=len(tpen[0]) if tpen else 0,
             added_mass_per_part=added_per_part,
             node_part_share=node_part_share,
             hex_part_host=hex_part,

@@ -149,27 +149,28 @@ def _project_on_quads(p, P, iters: int = 12):
     return xi, eta, np.linalg.norm(np.einsum("na,nak->nk", N, P) - p, axis=1), N
 
 
-def build_ties(b, node_ids, xyz, v0, node_mass, inertia, bc_mask, pm_index, rbs, node_index, part_index, surface, sh_nodes,
-               sh_t, all_faces, part_nodes):
-    """*CONTACT_TIED_NODES_TO_SURFACE in constraint form (LS-DYNA's: the slave node is moved onto
-    the master surface and then follows it). Each slave node is tied to the master segment
-    (shell or exterior solid face) nearest to it, if its distance is within the tie's tolerance
-    (default: the larger of half the summed shell thicknesses of the segment and the node, and
-    5% of the segment's longest diagonal); it gets the shape function weights N_k of its closest
-    point, moves there (xyz, v0 updated in place), and its translational mass moves to the
-    segment's nodes (m_k += N_k m_s; node_mass updated in place, m_s = 0: node_update then
-    leaves it to kernels.constraints.tied_slave_motion; its rotation stays its own, or for a
-    shell edge tie goes with the segment's too: inertia updated in place the same way). Returns
-    (slave indices, segment nodes (n, 4), weights (n, 4), rotation flags, tie ids) and warnings
-    for untied slave nodes. part_nodes(pids, key): the node indices of parts (SSTYP 2 / 3)."""
-    nn = len(xyz)
-    node_half = np.zeros(nn)
+def _shell_node_half(nn, sh_nodes, sh_t):
+    """Half the thickness of each node's thickest shell (0 off shells)."""
+    half = np.zeros(nn)
     if len(sh_nodes):
-        np.maximum.at(node_half, np.asarray(sh_nodes).reshape(-1), np.repeat(0.5 * np.asarray(sh_t), 4))
-    slaves, segs, weights, tids, rots, notes = [], [], [], [], [], []
-    masters_all = set()
-    for t in b.ties:
-        key = f"*CONTACT_TIED_{'SHELL_EDGE' if t.get('rotations') else 'NODES'}_TO_SURFACE {t['cid']}"
+        np.maximum.at(half, np.asarray(sh_nodes).reshape(-1), np.repeat(0.5 * np.asarray(sh_t), 4))
+    return half
+
+
+def _tie_key(t) -> str:
+    return (f"*CONTACT_TIED_{'SHELL_EDGE' if t.get('rotations') or t.get('shell_edge') else 'NODES'}_TO_SURFACE"
+            f"{'_OFFSET' if t.get('offset') else ''} {t['cid']}")
+
+
+def _tie_search(b, ties, node_ids, xyz, node_half, node_index, part_index, surface, sh_nodes, sh_t, all_faces, part_nodes,
+                notes):
+    """Per tie: (tie, slave node indices within reach, their segments' nodes (n, 4), the shape
+    function weights of their closest points (n, 4)): each slave node goes to the nearest master
+    segment (shell or exterior solid face, not one of its own) within the tie's tolerance (default:
+    the larger of half the summed shell thicknesses of the segment and the node, and 5% of the
+    segment's longest diagonal). Untied nodes of a slave node set are noted."""
+    for t in ties:
+        key = _tie_key(t)
         sl = part_nodes(t["slave"]["parts"], key) if isinstance(t["slave"], dict) else node_index(t["slave"], key)
         for p in t["master"] or []:
             if p not in part_index:
@@ -203,11 +204,77 @@ def build_ties(b, node_ids, xyz, v0, node_mass, inertia, bc_mask, pm_index, rbs,
             if (~tied).any() and not isinstance(t["slave"], dict):  # a slave part's far nodes are free by design
                 notes.append(f"{key}: {int((~tied).sum())} slave node(s) found no master segment within the tie "
                              f"tolerance and stay free (first: node {int(node_ids[ids[~tied][0]])})")
-            slaves.append(ids[tied])
-            segs.append(quads[best[tied]])
-            weights.append(best_w[tied])
-            tids += [t["cid"]] * int(tied.sum())
-            rots += [int(t.get("rotations", False))] * int(tied.sum())
+            yield t, ids[tied], quads[best[tied]], best_w[tied]
+
+
+def segment_frame_np(P):
+    """Rows e1, e2, e3 of each segment's frame (n, 3, 3) from its nodes P (n, 4, 3), as
+    kernels.constraints.segment_frame: e3 along the diagonals' cross product, e1 along side 1-2."""
+    e3 = np.cross(P[:, 2] - P[:, 0], P[:, 3] - P[:, 1])
+    e3 /= np.linalg.norm(e3, axis=1)[:, None]
+    r = P[:, 1] - P[:, 0]
+    e1 = r - (r * e3).sum(1)[:, None] * e3
+    e1 /= np.linalg.norm(e1, axis=1)[:, None]
+    return np.stack([e1, np.cross(e3, e1), e3], axis=1)
+
+
+def build_offset_ties(b, node_ids, xyz, node_mass, bc_mask, node_index, part_index, surface, sh_nodes, sh_t, all_faces,
+                      part_nodes, rbs):
+    """*CONTACT_TIED_NODES_TO_SURFACE_OFFSET and _SHELL_EDGE_TO_SURFACE_OFFSET, LS-DYNA's penalty
+    form: each slave node within reach of a master segment (as the constraint form finds them)
+    stays where it is; its offset from its closest point, d0 = R0^T (x_s - sum N_k x_k) in the
+    segment's frame R0, is kept by a spring k = 0.1 SFS m* / dt^2 (as joints and spotwelds;
+    m* the node's and the point's effective mass) on g = x_s - sum N_k x_k - R d0.
+    Rotations are free (the _BEAM_OFFSET form, with moments, is not read). Unlike constraint ties,
+    a node may be tied more than once, and either side may be on a rigid body, have an SPC or
+    a prescribed motion. Returns (slave indices, segment nodes (n, 4), weights (n, 4), offsets (n, 3),
+    spring scale 0.1 SFS (n,), m* (n,), tie ids) or None, and warnings."""
+    nn = len(xyz)
+    node_half = _shell_node_half(nn, sh_nodes, sh_t)
+    me = node_effective_mass(node_mass, bc_mask, xyz, rbs)
+    notes, out = [], []
+    for t, ids, seg, w in _tie_search(b, [t for t in b.ties if t.get("offset")], node_ids, xyz, node_half, node_index,
+                                      part_index, surface, sh_nodes, sh_t, all_faces, part_nodes, notes):
+        if rbs is not None:
+            same = (rbs.node_body[ids] >= 0) & (rbs.node_body[seg] == rbs.node_body[ids][:, None]).all(axis=1)
+            ids, seg, w = ids[~same], seg[~same], w[~same]  # a node and a segment of one rigid body need no tie
+        m_point = np.minimum((w * me[seg]).sum(axis=1), INF)
+        meff = pair_mass(me[ids], m_point)
+        keep = meff < INF  # both sides held: nothing to tie
+        ids, seg, w, meff = ids[keep], seg[keep], w[keep], meff[keep]
+        R0 = segment_frame_np(xyz[seg])
+        d0 = np.einsum("nij,nj->ni", R0, xyz[ids] - np.einsum("na,nak->nk", w, xyz[seg]))
+        out.append((ids, seg, w, d0, np.full(len(ids), 0.1 * t["sfs"]), meff, np.full(len(ids), t["cid"], np.int64)))
+    if not out or not sum(len(o[0]) for o in out):
+        return None, notes
+    sl, seg, w, d0, k, meff, tid = (np.concatenate([o[j] for o in out]) for j in range(7))
+    return (sl.astype(np.int32), seg.astype(np.int32), w.astype(np.float32), d0.astype(np.float32), k.astype(np.float32),
+            meff.astype(np.float32), tid), notes
+
+
+def build_ties(b, node_ids, xyz, v0, node_mass, inertia, bc_mask, pm_index, rbs, node_index, part_index, surface, sh_nodes,
+               sh_t, all_faces, part_nodes):
+    """*CONTACT_TIED_NODES_TO_SURFACE in constraint form (LS-DYNA's: the slave node is moved onto
+    the master surface and then follows it). Each slave node is tied to the master segment
+    (shell or exterior solid face) nearest to it, if its distance is within the tie's tolerance
+    (default: the larger of half the summed shell thicknesses of the segment and the node, and
+    5% of the segment's longest diagonal); it gets the shape function weights N_k of its closest
+    point, moves there (xyz, v0 updated in place), and its translational mass moves to the
+    segment's nodes (m_k += N_k m_s; node_mass updated in place, m_s = 0: node_update then
+    leaves it to kernels.constraints.tied_slave_motion; its rotation stays its own, or for a
+    shell edge tie goes with the segment's too: inertia updated in place the same way). Returns
+    (slave indices, segment nodes (n, 4), weights (n, 4), rotation flags, tie ids) and warnings
+    for untied slave nodes. part_nodes(pids, key): the node indices of parts (SSTYP 2 / 3)."""
+    nn = len(xyz)
+    node_half = _shell_node_half(nn, sh_nodes, sh_t)
+    slaves, segs, weights, tids, rots, notes = [], [], [], [], [], []
+    for t, ids, seg, w in _tie_search(b, [t for t in b.ties if not t.get("offset")], node_ids, xyz, node_half, node_index,
+                                      part_index, surface, sh_nodes, sh_t, all_faces, part_nodes, notes):
+        slaves.append(ids)
+        segs.append(seg)
+        weights.append(w)
+        tids += [t["cid"]] * len(ids)
+        rots += [int(t.get("rotations", False))] * len(ids)
     if not slaves:
         return None, notes
     sl = np.concatenate(slaves)

@@ -263,6 +263,16 @@ class Model:
     tie_w: wp.array = None
     tie_rot: wp.array = None  # 1: the slave's rotation tied too (*CONTACT_TIED_SHELL_EDGE_TO_SURFACE)
     tie_count: int = 0
+    # *CONTACT_TIED_..._TO_SURFACE_OFFSET (penalty): slave node, segment nodes (n, 4), weights
+    # (vec4), offset in the segment's axes (vec3), spring scale 0.1 SFS, m*, tie id (host)
+    tpen_slave: wp.array = None
+    tpen_seg: wp.array = None
+    tpen_w: wp.array = None
+    tpen_d0: wp.array = None
+    tpen_scale: wp.array = None
+    tpen_meff: wp.array = None
+    tpen_ids: np.ndarray = None
+    tpen_count: int = 0
     node_mass_kinetic: np.ndarray = None
     rw_pen_nodes: wp.array = None  # rigid-body nodes under a rigid wall, pushed out by a penalty (RWPNAL > 0)
     pr_nodes: wp.array = None  # segments under pressure (*LOAD_SHELL_SET, *LOAD_SEGMENT(_SET)): (k, 4) node indices
@@ -367,6 +377,11 @@ class Model:
     @property
     def rigid_count(self) -> int:
         return 0 if self.rigid is None else self.rigid.count
+
+    @property
+    def has_sliding(self) -> bool:
+        """Contacts or penalty ties: their forces' work is the sliding interface energy."""
+        return bool(self.contacts) or self.tpen_count > 0
 
     @property
     def node_count(self) -> int:
@@ -475,9 +490,9 @@ class Model:
             d_force=wp.zeros(nd, dtype=float, device=d),
             d_ie=wp.zeros(nd, dtype=wp.float64, device=d),
             elem_dt=wp.zeros(max(nh + nd + ns + nb, 1), dtype=float, device=d),
-            fc=wp.zeros(nn if self.contacts else 1, dtype=wp.vec3, device=d),
-            contact_work=wp.zeros(nn if self.contacts else 1, dtype=wp.float64, device=d),
-            contact_pending=wp.zeros(nn if self.contacts else 1, dtype=wp.float64, device=d),
+            fc=wp.zeros(nn if self.has_sliding else 1, dtype=wp.vec3, device=d),
+            contact_work=wp.zeros(nn if self.has_sliding else 1, dtype=wp.float64, device=d),
+            contact_pending=wp.zeros(nn if self.has_sliding else 1, dtype=wp.float64, device=d),
             contact_force=[wp.zeros(c.slave_nodes.shape[0], dtype=wp.vec3, device=d) for c in self.contacts],
             contact_init_pen=[wp.full(c.slave_nodes.shape[0], -1.0, dtype=float, device=d) for c in self.contacts],
             dt=wp.zeros(2, dtype=float, device=d),

@@ -6,6 +6,7 @@ read, so it can be captured in a CUDA graph:
                (per section point) -> beam_resultant_forces
     contact  : contact_nodes_to_segments; contact_overflow_nodes (penalty, per slave node)
     joints   : joint_pair_forces; spotweld_forces                (penalty pairs)
+               tied_offset_forces                                (penalty ties, _OFFSET)
                tied_force_transfer                               (tied slaves' forces to their segments)
     time step: dt_block_min -> dt_finalize (tiled)               (dt^{n+1/2}, t^{n+1})
     rigid    : rigid_wall_penalty_forces (RWPNAL > 0) -> rigid_body_gather -> rigid_body_update (tiled)
@@ -28,7 +29,7 @@ from .errors import InputError
 from .kernels.beam import BEAM_CPU_POINTS, BeamSections, beam_resultant_forces, beam_section_kinematics, beam_section_stress
 from .kernels.common import vec6
 from .kernels.constraints import (joint_pair_forces, joint_stiffness_torques, spotweld_forces, tied_force_transfer,
-                                 tied_slave_motion)
+                                 tied_offset_forces, tied_slave_motion)
 from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, candidate_order_keys, contact_candidates, contact_nodes_to_segments,
                               contact_overflow_nodes, grid_cell_keys, grid_cell_ranges, grid_query_radius, segment_centroids,
                               SPEED_BLOCK, SPEED_CHUNK, contact_margin_finalize, node_speed_block_max)
@@ -316,6 +317,12 @@ class ExplicitSolver:
                       inputs=[c["weld_pairs"], c["weld_normal"], c["weld_offset"], c["weld_meff"], c["weld_strength"], s.x,
                               s.omega, s.dt, s.time],
                       outputs=[s.f, s.weld_rot, s.weld_failed, s.weld_fail_time, s.weld_fn, s.weld_fs], device=m.device)
+        if m.tpen_count:  # penalty (OFFSET) ties, booked with the contacts' work
+            if not m.contacts:
+                s.fc.zero_()
+            wp.launch(tied_offset_forces, m.tpen_count,
+                      inputs=[m.tpen_slave, m.tpen_seg, m.tpen_w, m.tpen_d0, m.tpen_scale, m.tpen_meff, s.x, s.dt],
+                      outputs=[s.f, s.fc], device=m.device)
         if m.tie_count:  # last: the tied slaves' whole force, contact and constraints included, to their segments
             wp.launch(tied_force_transfer, m.tie_count, inputs=[m.tie_slave, m.tie_seg, m.tie_w, m.tie_rot],
                       outputs=[s.f, s.moment, s.f_press], device=m.device)

@@ -1487,15 +1487,22 @@ def _contact(c: Ctx) -> None:
 
 def _contact_tied(c: Ctx) -> None:
     """*CONTACT_TIED_NODES_TO_SURFACE / _SHELL_EDGE_TO_SURFACE (rotations tied too): card 1 SSID MSID SSTYP MSTYP (slave node set SSTYP 4;
-    master segment set 0, part set 2 or part 3); cards 2-3 (friction, scale factors) have no
-    effect on a tie. The constraint form: slave nodes are moved onto the master surface and
-    follow it (builder.add_tied_nodes_to_surface)."""
+    master segment set 0, part set 2 or part 3); card 2 (friction) has no effect on a tie, card 3
+    SST (or MST) < 0 sets the tie's reach |SST| [mm]. The constraint form: slave nodes are moved onto the master surface and
+    follow it (builder.add_tied_nodes_to_surface). With _OFFSET (either kind): the penalty form,
+    slave nodes keep their offsets, translations only; card 3's SFS scales its spring."""
     k0 = 1 if c.option == "ID" else 0
     c.need(k0 + 1)
     cid = c.ints(0, ["cid"])[0] if c.option == "ID" else len(c.r.b.contacts) + len(c.r.b.ties) + 1
     ssid, msid, sstyp, mstyp = c.ints(k0, ["ssid", "msid", "sstyp", "mstyp"])
     card = c.cards[k0]
     tr, b = c.tr, c.r.b
+    offset = c.name.endswith("_OFFSET")
+    sfs, tol = 1.0, 0.0
+    if len(c.cards) > k0 + 2 and c.cards[k0 + 2].text.strip():
+        sfs, _, sst, mst = c.floats(k0 + 2, ["sfs", "sfm", "sst", "mst"], [1.0, 1.0, 0.0, 0.0])
+        sfs = sfs or 1.0
+        tol = -sst if sst < 0.0 else (-mst if mst < 0.0 else 0.0)  # LS-DYNA: a negative SST (MST) is the tie's reach
     if sstyp not in (2, 3, 4) or not ssid:
         raise InputError(f"{c.where(card)}: SSID {ssid} SSTYP {sstyp}: a node set (4), part set (2) or part (3) is needed")
     if mstyp not in (0, 2, 3) or not msid:
@@ -1521,8 +1528,9 @@ def _contact_tied(c: Ctx) -> None:
             if ssid + tr.off("set") not in b.part_sets:
                 raise InputError(f"{c.where(card)}: SSID part set {ssid} is not defined")
             slave = {"parts": [int(p) for p in b.part_sets[ssid + tr.off("set")]]}
-        _guard(c, card, b.add_tied_nodes_to_surface, cid, slave, **master,
-               rotations=c.name == "CONTACT_TIED_SHELL_EDGE_TO_SURFACE")
+        edge = c.name.startswith("CONTACT_TIED_SHELL_EDGE")
+        _guard(c, card, b.add_tied_nodes_to_surface, cid, slave, **master, tolerance=tol, rotations=edge and not offset,
+               offset=offset, sfs=sfs, shell_edge=edge)
 
     c.r._deferred.append(apply)
 
@@ -1759,6 +1767,8 @@ HANDLERS = {
     "CONTACT_AUTOMATIC_SURFACE_TO_SURFACE": _contact,
     "CONTACT_TIED_NODES_TO_SURFACE": _contact_tied,
     "CONTACT_TIED_SHELL_EDGE_TO_SURFACE": _contact_tied,
+    "CONTACT_TIED_NODES_TO_SURFACE_OFFSET": _contact_tied,
+    "CONTACT_TIED_SHELL_EDGE_TO_SURFACE_OFFSET": _contact_tied,
     "CONTROL_SHELL": _control_shell,
     "CONTROL_CONTACT": _control_contact,
     "INTEGRATION_BEAM": _integration_beam,

@@ -338,16 +338,15 @@ def _deck_lines(model) -> list[str]:
             msid, mstyp = surface_set(con["master"], con.get("master_segs"))
             out += ["*CONTACT_AUTOMATIC_NODES_TO_SURFACE_ID\n", _row(con["cid"]), _row(nsid, msid, 4, mstyp)] + _contact_cards(con)
     for t in b.ties:
-        if t["tolerance"] > 0.0:
-            raise InputError(f"write: tie {t['cid']}: a tie tolerance ({t['tolerance']} mm) has no "
-                             "keyword field (the deck's ties use the default reach)")
         if isinstance(t["slave"], dict):  # slave parts: a part set (SSTYP 2)
             nsid, sstyp = surface_set(t["slave"]["parts"], None)
         else:
             nsid, sstyp = node_set(t["slave"]), 4
         msid, mstyp = surface_set(t["master"], t.get("master_segs"))
-        kind = "SHELL_EDGE" if t.get("rotations") else "NODES"
-        out += [f"*CONTACT_TIED_{kind}_TO_SURFACE_ID\n", _row(t["cid"]), _row(nsid, msid, sstyp, mstyp), _row(0.0, 0.0), _row(1.0, 1.0)]
+        kind = "SHELL_EDGE" if t.get("rotations") or t.get("shell_edge") else "NODES"
+        form = "_OFFSET" if t.get("offset") else ""
+        out += [f"*CONTACT_TIED_{kind}_TO_SURFACE{form}_ID\n", _row(t["cid"]), _row(nsid, msid, sstyp, mstyp), _row(0.0, 0.0),
+                _row(t.get("sfs", 1.0), 1.0, -t["tolerance"] if t["tolerance"] > 0.0 else 0.0)]  # SST < 0: the tie's reach
     if b.history_nodes:
         out.append("*DATABASE_HISTORY_NODE\n")
         out += _id_rows(b.history_nodes)

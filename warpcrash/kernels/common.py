@@ -25,6 +25,16 @@ def block_sum_vec3d(a: wp.vec3d):
 
 
 @wp.func
+def corotational_axes(p0: wp.vec3, p1: wp.vec3, p2: wp.vec3, p3: wp.vec3):
+    # a quad's (triangle: p3 = p2) corotational axes: e3 along the diagonals' cross product, e1
+    # along side 1-2 in the plane normal to e3, e2 = e3 x e1 (Belytschko-Lin-Tsay)
+    e3 = wp.normalize(wp.cross(p2 - p0, p3 - p1))
+    r21 = p1 - p0
+    e1 = wp.normalize(r21 - wp.dot(r21, e3) * e3)
+    return e1, wp.cross(e3, e1), e3
+
+
+@wp.func
 def voigt_to_mat(s: vec6):
     return wp.mat33(s[0], s[3], s[5], s[3], s[1], s[4], s[5], s[4], s[2])
 

@@ -11,6 +11,8 @@ nodes' mean spin), that fails once (|f_n| / S_n)^N + (|f_s| / S_s)^M
 """
 import warp as wp
 
+from .common import corotational_axes
+
 wp.set_module_options({"enable_backward": False})
 
 
@@ -191,3 +193,36 @@ def tied_slave_motion(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w:
     if r != 0:
         omega[s] = om
         alpha[s] = al
+
+
+@wp.kernel
+def tied_offset_forces(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w: wp.array(dtype=wp.vec4),
+                       d0: wp.array(dtype=wp.vec3), scale: wp.array(dtype=float), meff: wp.array(dtype=float),
+                       x: wp.array(dtype=wp.vec3d), dt: wp.array(dtype=float), f: wp.array(dtype=wp.vec3),
+                       fc: wp.array(dtype=wp.vec3)):
+    """*CONTACT_TIED_..._TO_SURFACE_OFFSET (penalty): the slave node is held at its initial offset
+    from its segment point, g = x_s - (sum N_k x_k + R d0) (R the segment's corotational axes,
+    d0 the offset in them at setup), by F = -k g, k = scale m* / dt^2 (as joints), on the slave and
+    -N_k F on the segment's nodes; also added to fc, so that the node update books the spring's
+    work with the contacts' (glstat sliding energy)."""
+    j = wp.tid()
+    h = dt[1]
+    if h <= 0.0:
+        return
+    s = slave[j]
+    wj = w[j]
+    xr = x[seg[j, 0]]  # segment geometry relative to its first node (float32 near the tie)
+    q1 = wp.vec3(x[seg[j, 1]] - xr)
+    q2 = wp.vec3(x[seg[j, 2]] - xr)
+    q3 = wp.vec3(x[seg[j, 3]] - xr)
+    e1, e2, e3 = corotational_axes(wp.vec3(), q1, q2, q3)
+    d = d0[j]
+    target = wj[1] * q1 + wj[2] * q2 + wj[3] * q3 + d[0] * e1 + d[1] * e2 + d[2] * e3
+    g = wp.vec3(x[s] - xr) - target
+    F = -(scale[j] * meff[j] / (h * h)) * g
+    wp.atomic_add(f, s, F)
+    wp.atomic_add(fc, s, F)
+    for k in range(4):
+        if wj[k] != 0.0:
+            wp.atomic_sub(f, seg[j, k], wj[k] * F)
+            wp.atomic_sub(fc, seg[j, k], wj[k] * F)

@@ -18,7 +18,7 @@ order, so both give the same state bit for bit.
 """
 import warp as wp
 
-from .common import BIG_DT, CurveTable, vec6, voigt_double_dot
+from .common import BIG_DT, CurveTable, corotational_axes, vec6, voigt_double_dot
 from .materials import (
     LAW_PIECEWISE_LINEAR_PLASTICITY,
     LAW_PLASTIC_KINEMATIC,
@@ -99,10 +99,7 @@ def plane_stress_update(
 def shell_frame(p0: wp.vec3, p1: wp.vec3, p2: wp.vec3, p3: wp.vec3):
     # corotational frame (e3 from the diagonals, e1 along side 1-2), local node coordinates X, Y,
     # warp offsets Z, area A and the one-point gradients B1 = dN/dx, B2 = dN/dy
-    e3 = wp.normalize(wp.cross(p2 - p0, p3 - p1))
-    r21 = p1 - p0
-    e1 = wp.normalize(r21 - wp.dot(r21, e3) * e3)
-    e2 = wp.cross(e3, e1)
+    e1, e2, e3 = corotational_axes(p0, p1, p2, p3)
     pc = (p0 + p1 + p2 + p3) * 0.25
     X = vec4(wp.dot(p0 - pc, e1), wp.dot(p1 - pc, e1), wp.dot(p2 - pc, e1), wp.dot(p3 - pc, e1))
     Y = vec4(wp.dot(p0 - pc, e2), wp.dot(p1 - pc, e2), wp.dot(p2 - pc, e2), wp.dot(p3 - pc, e2))
