@@ -394,3 +394,101 @@ def test_offset_tie_holds_a_plate_to_a_rigid_body(tmp_path):
     assert np.abs(np.array([r[0] for r in rec]) - [p0, 0.0, 0.0]).max() < 1e-6 * p0
     _, ub, ua = rec[-1]
     assert abs(ub - ua) < 0.01 * ua, (ub, ua)
+
+
+def test_beam_offset_tie_carries_the_bending_moment_across_its_gap():
+    """*CONTACT_TIED_SHELL_EDGE_TO_SURFACE_BEAM_OFFSET: the lap cantilever with strip B 2 mm above
+    A (the gap kept) and its edge tied to A's surface. The tie holds B's rotation to A's through
+    rotational springs, so the joint carries the moment P x 50 mm: the tip deflects as the one
+    100 mm strip, P L^3 / (3 E I), plus the springs' own compliance, P / sum k + 50 mm x (50 P) /
+    sum k_r (k, k_r from the tie's m*, I* and the step), within 2% (the damped transient and
+    the shells' bending, as the constraint form's test). With _OFFSET (rotations free) the edge
+    is a hinge: 5 times the deflection or more. Through a deck (written, read back)."""
+    from warpcrash.io.keyword import read, write
+    from warpcrash.mesh import quad_grid
+
+    import tempfile
+    delta0 = CANTILEVER_P * 100.0 ** 3 / (3.0 * E * 10.0 / 12.0)
+    for beam in (True, False):
+        b = wc.ModelBuilder()
+        b.add_material_elastic(1, RHO, E, NU)
+        b.add_section_shell(1, 1.0, nip=3)
+        b.add_part(1, 1, 1)
+        b.add_part(2, 1, 1)
+        xa, qa = quad_grid((0.0, 0.0, 0.0), (60.0, 0.0, 0.0), (0.0, 10.0, 0.0), 12, 2)
+        xb, qb = quad_grid((50.0, 0.0, 2.0), (50.0, 0.0, 0.0), (0.0, 10.0, 0.0), 10, 3)
+        ida, idb = np.arange(1, len(xa) + 1), np.arange(1001, 1001 + len(xb))
+        b.add_nodes(ida, xa)
+        b.add_nodes(idb, xb)
+        b.add_shells(np.arange(1, len(qa) + 1), 1, ida[qa])
+        b.add_shells(np.arange(1001, 1001 + len(qb)), 2, idb[qb])
+        b.add_spc(ida[np.isclose(xa[:, 0], 0.0)], True, True, True, True, True, True)
+        edge = idb[np.isclose(xb[:, 0], 50.0)]
+        b.add_tied_shell_edge_to_surface(1, edge, master_parts=[1], tolerance=2.5, offset=not beam, beam_offset=beam)
+        tip = np.isclose(xb[:, 0], 100.0)
+        share = np.where(np.isclose(xb[tip, 1], 0.0) | np.isclose(xb[tip, 1], 10.0), 1.0 / 6.0, 1.0 / 3.0)
+        b.add_curve(9, [0.0, 1.0, 1e6], [0.0, 1.0, 1.0])
+        for nid, w in zip(idb[tip], share):
+            b.add_nodal_load([int(nid)], 3, 9, CANTILEVER_P * w)
+        b.controls.mass_damping = 1.05
+        d = tempfile.mkdtemp()
+        write(b.finalize("cpu"), d + "/lap.k")
+        assert ("_BEAM_OFFSET_ID" in open(d + "/lap.k").read()) == beam
+        model = read(d + "/lap.k").finalize("cpu")
+        assert model.tpen_count == 4 and model.tpen_rot.numpy().tolist() == [int(beam)] * 4
+        _, s = run_sampled(model, 20.0, every=2000)
+        uz = (s.x.numpy() - model.x0.numpy())[np.isin(model.node_ids, idb[tip]), 2]
+        if beam:
+            h2 = float(s.dt.numpy()[1]) ** 2
+            k = (model.tpen_scale.numpy() * model.tpen_meff.numpy()).sum() / h2
+            kr = (model.tpen_scale.numpy() * model.tpen_ieff.numpy()).sum() / h2
+            delta = delta0 + CANTILEVER_P / k + 50.0 * 50.0 * CANTILEVER_P / kr
+            print("delta0", delta0, "springs", CANTILEVER_P / k, 2500 * CANTILEVER_P / kr, "uz", uz)
+            assert np.max(np.abs(uz / delta - 1.0)) < 0.02, (uz, delta, delta0)
+        else:
+            assert uz.mean() > 5.0 * delta0, (uz, delta0)
+
+
+def test_beam_offset_tie_keeps_angular_momentum():
+    """Free strips tied 3 mm apart, B launched at (1, 0, 0.5) mm/ms: the tie tugs A along through
+    its offset. _BEAM_OFFSET gives the segment the couple of the spring force and its reaction,
+    so the angular momentum sum (m x cross v + I omega) stays the initial one (1e-6 of |L|:
+    float32 forces; 2.5e-8 measured); _OFFSET does not carry that couple, as LS-DYNA's, and its
+    angular momentum drifts (more than 1e-3 of |L| here: the check can tell)."""
+    from warpcrash.mesh import quad_grid
+
+    dev = {}
+    for beam in (True, False):
+        b = wc.ModelBuilder()
+        b.add_material_elastic(1, RHO, E, NU)
+        b.add_section_shell(1, 1.0, nip=3)
+        b.add_part(1, 1, 1)
+        b.add_part(2, 1, 1)
+        xa, qa = quad_grid((0.0, 0.0, 0.0), (60.0, 0.0, 0.0), (0.0, 10.0, 0.0), 12, 2)
+        xb, qb = quad_grid((50.0, 0.0, 3.0), (50.0, 0.0, 0.0), (0.0, 10.0, 0.0), 10, 3)
+        ida, idb = np.arange(1, len(xa) + 1), np.arange(1001, 1001 + len(xb))
+        b.add_nodes(ida, xa)
+        b.add_nodes(idb, xb)
+        b.add_shells(np.arange(1, len(qa) + 1), 1, ida[qa])
+        b.add_shells(np.arange(1001, 1001 + len(qb)), 2, idb[qb])
+        b.add_tied_shell_edge_to_surface(1, idb[np.isclose(xb[:, 0], 50.0)], master_parts=[1], tolerance=3.5,
+                                         offset=not beam, beam_offset=beam)
+        b.set_initial_velocity(list(idb), (1.0, 0.0, 0.5))
+        model = b.finalize("cpu")
+        m, inr = model.node_mass_host, model.inertia.numpy()
+        L0 = (m[:, None] * np.cross(model.x0.numpy(), model.v0.numpy())).sum(axis=0)
+        rec = []
+        run_sampled(model, 2.0, every=20, sample=lambda s, t: rec.append(
+            (m[:, None] * np.cross(s.x.numpy(), s.v.numpy())).sum(axis=0) + (inr[:, None] * s.omega.numpy()).sum(axis=0)))
+        dev[beam] = np.abs(np.array(rec) - L0).max() / np.linalg.norm(L0)
+    assert dev[True] < 1e-6 and dev[False] > 1e-3, dev
+
+
+def test_beam_offset_needs_rotational_degrees_of_freedom():
+    """_BEAM_OFFSET holds rotations: onto a solid's face (nodes without rotational degrees of
+    freedom) it is refused, naming the keyword and the node."""
+    b, na, nb, gb, slaves = _offset_bars(load=False)
+    b.ties.clear()
+    b.add_tied_shell_edge_to_surface(3, {"set": 7}, master_parts=[1], tolerance=2.5, beam_offset=True)
+    with pytest.raises(wc.InputError, match=r"SHELL_EDGE_TO_SURFACE_BEAM_OFFSET 3: slave node \d+ or its master segment"):
+        b.finalize("cpu")

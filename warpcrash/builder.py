@@ -865,19 +865,26 @@ class ModelBuilder:
         return cid
 
     def add_tied_shell_edge_to_surface(self, cid: int, slave_nodes, master_parts=None, master_segments=None,
-                                       tolerance: float = 0.0, offset: bool = False, sfs: float = 1.0) -> int:
+                                       tolerance: float = 0.0, offset: bool = False, sfs: float = 1.0,
+                                       beam_offset: bool = False) -> int:
         """*CONTACT_TIED_SHELL_EDGE_TO_SURFACE (constraint form): as add_tied_nodes_to_surface, and
         the slave nodes' rotations are tied too (omega_s = sum N_k omega_k, their rotational
         inertia and moments carried by the segment's nodes): a shell edge tied onto a shell
         surface carries bending moments. The slave nodes and the master segments' nodes must have
         rotational degrees of freedom (shells, beams). ``offset``: the _OFFSET (penalty) form, as
-        add_tied_nodes_to_surface's: translations only, as LS-DYNA's."""
+        add_tied_nodes_to_surface's: translations only, as LS-DYNA's. ``beam_offset``: the
+        _BEAM_OFFSET (penalty) form: the offset kept as by _OFFSET, the slave's rotation held to the
+        segment's by a rotational spring and the offset's moment carried (a lap joint with a gap
+        carries bending); slave and segment nodes need rotational degrees of freedom (shell, beam
+        or rigid-body nodes)."""
+        offset = offset or beam_offset
         return self.add_tied_nodes_to_surface(cid, slave_nodes, master_parts, master_segments, tolerance,
-                                              rotations=not offset, offset=offset, sfs=sfs, shell_edge=True)
+                                              rotations=not offset, offset=offset, sfs=sfs, shell_edge=True,
+                                              moments=beam_offset)
 
     def add_tied_nodes_to_surface(self, cid: int, slave_nodes, master_parts=None, master_segments=None,
                                   tolerance: float = 0.0, rotations: bool = False, offset: bool = False, sfs: float = 1.0,
-                                  shell_edge: bool = False) -> int:
+                                  shell_edge: bool = False, moments: bool = False) -> int:
         """*CONTACT_TIED_NODES_TO_SURFACE (constraint form): each slave node (ids, {'set': sid}, or
         {'parts': [pid, ...]}: the nodes of those parts' elements)
         within ``tolerance`` [mm] of a master segment (shells and exterior solid faces of
@@ -893,8 +900,10 @@ class ModelBuilder:
         corotational axes) through a spring k = 0.1 SFS m* / dt^2 (``sfs``: card 3 SFS); rotations
         free; rigid parts, SPCs and nodes tied more than once are allowed; the spring's work is in
         the sliding energy (kernels.constraints.tied_offset_forces)."""
-        edge = shell_edge or rotations
-        key = f"*CONTACT_TIED_{'SHELL_EDGE' if edge else 'NODES'}_TO_SURFACE{'_OFFSET' if offset else ''} {cid}"
+        edge = shell_edge or rotations or moments
+        form = "_BEAM_OFFSET" if moments else ("_OFFSET" if offset else "")
+        key = f"*CONTACT_TIED_{'SHELL_EDGE' if edge else 'NODES'}_TO_SURFACE{form} {cid}"
+        offset = offset or moments
         if tolerance < 0.0:
             raise InputError(f"{key}: tolerance {tolerance} must be >= 0")
         if offset and rotations:
@@ -912,7 +921,7 @@ class ModelBuilder:
                 raise InputError(f"{key}: needs slave nodes")
         self.ties.append(dict(cid=cid, slave=sl, master=None if not master_parts else [int(p) for p in master_parts],
                               master_segs=msegs, tolerance=float(tolerance), rotations=bool(rotations), offset=bool(offset),
-                              sfs=float(sfs), shell_edge=bool(edge)))
+                              sfs=float(sfs), shell_edge=bool(edge), moments=bool(moments)))
         return cid
 
     def add_history_nodes(self, nids) -> None:
@@ -1527,8 +1536,8 @@ class ModelBuilder:
 
             ties, notes = constraints_mod.build_ties(self, node_ids, xyz, v0, node_mass_dyn, inertia, bc_mask, pm_index, rbs,
                                                      node_index, part_index, surface, sh_nodes, sh_t, all_faces, part_nodes)
-            tpen, notes_pen = constraints_mod.build_offset_ties(self, node_ids, xyz, node_mass_dyn, bc_mask, node_index, part_index,
-                                                                surface, sh_nodes, sh_t, all_faces, part_nodes, rbs)
+            tpen, notes_pen = constraints_mod.build_offset_ties(self, node_ids, xyz, node_mass_dyn, inertia, bc_mask, node_index,
+                                                                part_index, surface, sh_nodes, sh_t, all_faces, part_nodes, rbs)
             for note in notes + notes_pen:
                 warnings.warn(note, stacklevel=2)
             if ties is not None and tpen is not None:  # a massless constraint slave gives a penalty tie no stiffness
@@ -1670,6 +1679,8 @@ class ModelBuilder:
             tpen_scale=arr(tpen[4] if tpen else np.zeros(0, np.float32), float),
             tpen_meff=arr(tpen[5] if tpen else np.zeros(0, np.float32), float),
             tpen_ids=tpen[6] if tpen else np.zeros(0, np.int64),
+            tpen_rot=arr(tpen[7] if tpen else np.zeros(0, np.int32), int),
+            tpen_ieff=arr(tpen[8] if tpen else np.zeros(0, np.float32), float),
             tpen_count=len(tpen[0]) if tpen else 0,
             added_mass_per_part=added_per_part,
             node_part_share=node_part_share,

@@ -158,8 +158,9 @@ def _shell_node_half(nn, sh_nodes, sh_t):
 
 
 def _tie_key(t) -> str:
+    form = "_BEAM_OFFSET" if t.get("moments") else ("_OFFSET" if t.get("offset") else "")
     return (f"*CONTACT_TIED_{'SHELL_EDGE' if t.get('rotations') or t.get('shell_edge') else 'NODES'}_TO_SURFACE"
-            f"{'_OFFSET' if t.get('offset') else ''} {t['cid']}")
+            f"{form} {t['cid']}")
 
 
 def _tie_search(b, ties, node_ids, xyz, node_half, node_index, part_index, surface, sh_nodes, sh_t, all_faces, part_nodes,
@@ -218,17 +219,20 @@ def segment_frame_np(P):
     return np.stack([e1, np.cross(e3, e1), e3], axis=1)
 
 
-def build_offset_ties(b, node_ids, xyz, node_mass, bc_mask, node_index, part_index, surface, sh_nodes, sh_t, all_faces,
-                      part_nodes, rbs):
+def build_offset_ties(b, node_ids, xyz, node_mass, inertia, bc_mask, node_index, part_index, surface, sh_nodes, sh_t,
+                      all_faces, part_nodes, rbs):
     """*CONTACT_TIED_NODES_TO_SURFACE_OFFSET and _SHELL_EDGE_TO_SURFACE_OFFSET, LS-DYNA's penalty
     form: each slave node within reach of a master segment (as the constraint form finds them)
     stays where it is; its offset from its closest point, d0 = R0^T (x_s - sum N_k x_k) in the
     segment's frame R0, is kept by a spring k = 0.1 SFS m* / dt^2 (as joints and spotwelds;
     m* the node's and the point's effective mass) on g = x_s - sum N_k x_k - R d0.
-    Rotations are free (the _BEAM_OFFSET form, with moments, is not read). Unlike constraint ties,
-    a node may be tied more than once, and either side may be on a rigid body, have an SPC or
-    a prescribed motion. Returns (slave indices, segment nodes (n, 4), weights (n, 4), offsets (n, 3),
-    spring scale 0.1 SFS (n,), m* (n,), tie ids) or None, and warnings."""
+    Rotations are free; _SHELL_EDGE_TO_SURFACE_BEAM_OFFSET (``moments``) also holds the slave's
+    rotation to the segment's by a rotational spring k_r = 0.1 SFS I* / dt^2 (I* the slave's and
+    the point's rotational inertia in series) and gives the segment the offset's moment. Unlike
+    constraint ties, a node may be tied more than once, and either side may be on a rigid body,
+    have an SPC or a prescribed motion. Returns (slave indices, segment nodes (n, 4), weights
+    (n, 4), offsets (n, 3), spring scale 0.1 SFS (n,), m* (n,), tie ids, moment flags (n,),
+    I* (n,)) or None, and warnings."""
     nn = len(xyz)
     node_half = _shell_node_half(nn, sh_nodes, sh_t)
     me = node_effective_mass(node_mass, bc_mask, xyz, rbs)
@@ -244,12 +248,25 @@ def build_offset_ties(b, node_ids, xyz, node_mass, bc_mask, node_index, part_ind
         ids, seg, w, meff = ids[keep], seg[keep], w[keep], meff[keep]
         R0 = segment_frame_np(xyz[seg])
         d0 = np.einsum("nij,nj->ni", R0, xyz[ids] - np.einsum("na,nak->nk", w, xyz[seg]))
-        out.append((ids, seg, w, d0, np.full(len(ids), 0.1 * t["sfs"]), meff, np.full(len(ids), t["cid"], np.int64)))
+        ieff = np.zeros(len(ids))
+        if t.get("moments"):
+            inr = np.asarray(inertia) if inertia is not None and len(inertia) == nn else np.zeros(nn)
+            on_body = np.zeros(nn, bool) if rbs is None else rbs.node_body >= 0
+            has = lambda n: (inr[n] > 0.0) | on_body[n]  # noqa: E731  (shell and beam nodes, rigid bodies)
+            bad = ~has(ids) | ~np.all(has(seg) | (w == 0.0), axis=1)
+            if bad.any():
+                raise InputError(f"{_tie_key(t)}: slave node {int(node_ids[ids[bad][0]])} or its master segment has no "
+                                 "rotational degrees of freedom (shell or beam nodes, or a rigid body, on both sides)")
+            i_pt = np.where(on_body[seg], INF, inr[seg])
+            ieff = pair_mass(np.where(on_body[ids], INF, inr[ids]), np.minimum((w * i_pt).sum(axis=1), INF))
+            ieff = np.where(ieff >= INF, 0.0, ieff)  # both sides on rigid bodies: their joint is not this tie's
+        out.append((ids, seg, w, d0, np.full(len(ids), 0.1 * t["sfs"]), meff, np.full(len(ids), t["cid"], np.int64),
+                    np.full(len(ids), int(bool(t.get("moments"))), np.int32), ieff))
     if not out or not sum(len(o[0]) for o in out):
         return None, notes
-    sl, seg, w, d0, k, meff, tid = (np.concatenate([o[j] for o in out]) for j in range(7))
+    sl, seg, w, d0, k, meff, tid, rot, ieff = (np.concatenate([o[j] for o in out]) for j in range(9))
     return (sl.astype(np.int32), seg.astype(np.int32), w.astype(np.float32), d0.astype(np.float32), k.astype(np.float32),
-            meff.astype(np.float32), tid), notes
+            meff.astype(np.float32), tid, rot.astype(np.int32), ieff.astype(np.float32)), notes
 
 
 def build_ties(b, node_ids, xyz, v0, node_mass, inertia, bc_mask, pm_index, rbs, node_index, part_index, surface, sh_nodes,

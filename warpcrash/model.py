@@ -272,6 +272,8 @@ class Model:
     tpen_scale: wp.array = None
     tpen_meff: wp.array = None
     tpen_ids: np.ndarray = None
+    tpen_rot: wp.array = None  # 1: _BEAM_OFFSET (rotation held, the offset's moment carried)
+    tpen_ieff: wp.array = None  # I* of the rotational spring [kg mm^2]
     tpen_count: int = 0
     node_mass_kinetic: np.ndarray = None
     rw_pen_nodes: wp.array = None  # rigid-body nodes under a rigid wall, pushed out by a penalty (RWPNAL > 0)
@@ -538,6 +540,7 @@ def _constraint_state_arrays(model) -> dict:
         weld_fn=wp.zeros(model.weld_count, dtype=float, device=d),
         weld_fs=wp.zeros(model.weld_count, dtype=float, device=d),
         js_angle=wp.zeros(model.joint_stiffness_count, dtype=float, device=d),
+        tpen_theta=wp.zeros(model.tpen_count, dtype=wp.vec3, device=d),
     )
 
 
@@ -591,6 +594,7 @@ class State:
     weld_fn: wp.array
     weld_fs: wp.array
     js_angle: wp.array
+    tpen_theta: wp.array  # _BEAM_OFFSET ties: the slave's rotation relative to its segment [rad], vec3
     f_press: wp.array  # nodal forces of the pressure loads [kN] (length 1 without)
     # *BOUNDARY_SPC reactions at t^n [kN, kN mm]: the force / moment the constraint applies to each
     # constrained node, written by node_update for those nodes only (length 1 without SPCs)

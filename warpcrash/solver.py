@@ -321,8 +321,9 @@ class ExplicitSolver:
             if not m.contacts:
                 s.fc.zero_()
             wp.launch(tied_offset_forces, m.tpen_count,
-                      inputs=[m.tpen_slave, m.tpen_seg, m.tpen_w, m.tpen_d0, m.tpen_scale, m.tpen_meff, s.x, s.dt],
-                      outputs=[s.f, s.fc], device=m.device)
+                      inputs=[m.tpen_slave, m.tpen_seg, m.tpen_w, m.tpen_d0, m.tpen_scale, m.tpen_meff, m.tpen_rot,
+                              m.tpen_ieff, s.x, s.omega, s.dt],
+                      outputs=[s.f, s.fc, s.moment, s.tpen_theta], device=m.device)
         if m.tie_count:  # last: the tied slaves' whole force, contact and constraints included, to their segments
             wp.launch(tied_force_transfer, m.tie_count, inputs=[m.tie_slave, m.tie_seg, m.tie_w, m.tie_rot],
                       outputs=[s.f, s.moment, s.f_press], device=m.device)

@@ -1490,7 +1490,9 @@ def _contact_tied(c: Ctx) -> None:
     master segment set 0, part set 2 or part 3); card 2 (friction) has no effect on a tie, card 3
     SST (or MST) < 0 sets the tie's reach |SST| [mm]. The constraint form: slave nodes are moved onto the master surface and
     follow it (builder.add_tied_nodes_to_surface). With _OFFSET (either kind): the penalty form,
-    slave nodes keep their offsets, translations only; card 3's SFS scales its spring."""
+    slave nodes keep their offsets, translations only; card 3's SFS scales its spring.
+    _SHELL_EDGE_TO_SURFACE_BEAM_OFFSET: the penalty form with the rotations held and the offset's
+    moment carried."""
     k0 = 1 if c.option == "ID" else 0
     c.need(k0 + 1)
     cid = c.ints(0, ["cid"])[0] if c.option == "ID" else len(c.r.b.contacts) + len(c.r.b.ties) + 1
@@ -1498,6 +1500,7 @@ def _contact_tied(c: Ctx) -> None:
     card = c.cards[k0]
     tr, b = c.tr, c.r.b
     offset = c.name.endswith("_OFFSET")
+    beam = c.name.endswith("_BEAM_OFFSET")
     sfs, tol = 1.0, 0.0
     if len(c.cards) > k0 + 2 and c.cards[k0 + 2].text.strip():
         sfs, _, sst, mst = c.floats(k0 + 2, ["sfs", "sfm", "sst", "mst"], [1.0, 1.0, 0.0, 0.0])
@@ -1530,7 +1533,7 @@ def _contact_tied(c: Ctx) -> None:
             slave = {"parts": [int(p) for p in b.part_sets[ssid + tr.off("set")]]}
         edge = c.name.startswith("CONTACT_TIED_SHELL_EDGE")
         _guard(c, card, b.add_tied_nodes_to_surface, cid, slave, **master, tolerance=tol, rotations=edge and not offset,
-               offset=offset, sfs=sfs, shell_edge=edge)
+               offset=offset, sfs=sfs, shell_edge=edge, moments=beam)
 
     c.r._deferred.append(apply)
 
@@ -1769,6 +1772,7 @@ HANDLERS = {
     "CONTACT_TIED_SHELL_EDGE_TO_SURFACE": _contact_tied,
     "CONTACT_TIED_NODES_TO_SURFACE_OFFSET": _contact_tied,
     "CONTACT_TIED_SHELL_EDGE_TO_SURFACE_OFFSET": _contact_tied,
+    "CONTACT_TIED_SHELL_EDGE_TO_SURFACE_BEAM_OFFSET": _contact_tied,
     "CONTROL_SHELL": _control_shell,
     "CONTROL_CONTACT": _control_contact,
     "INTEGRATION_BEAM": _integration_beam,

@@ -198,13 +198,20 @@ def tied_slave_motion(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w:
 @wp.kernel
 def tied_offset_forces(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w: wp.array(dtype=wp.vec4),
                        d0: wp.array(dtype=wp.vec3), scale: wp.array(dtype=float), meff: wp.array(dtype=float),
-                       x: wp.array(dtype=wp.vec3d), dt: wp.array(dtype=float), f: wp.array(dtype=wp.vec3),
-                       fc: wp.array(dtype=wp.vec3)):
+                       rot: wp.array(dtype=int), ieff: wp.array(dtype=float), x: wp.array(dtype=wp.vec3d),
+                       omega: wp.array(dtype=wp.vec3), dt: wp.array(dtype=float), f: wp.array(dtype=wp.vec3),
+                       fc: wp.array(dtype=wp.vec3), moment: wp.array(dtype=wp.vec3), theta: wp.array(dtype=wp.vec3)):
     """*CONTACT_TIED_..._TO_SURFACE_OFFSET (penalty): the slave node is held at its initial offset
     from its segment point, g = x_s - (sum N_k x_k + R d0) (R the segment's corotational axes,
     d0 the offset in them at setup), by F = -k g, k = scale m* / dt^2 (as joints), on the slave and
     -N_k F on the segment's nodes; also added to fc, so that the node update books the spring's
-    work with the contacts' (glstat sliding energy)."""
+    work with the contacts' (glstat sliding energy). _BEAM_OFFSET (rot 1): the segment also takes
+    the offset's moment -C, C = o x F (o = x_s - the point: F and its reaction form that couple),
+    as forces on its nodes, f_k = w x r_k with J w = -C (r_k from the segment's centre,
+    J = sum (|r_k|^2 I - r_k r_k^T)): the arm turns with the segment's nodes' positions (R), so
+    its moment goes to them, not to their rotations; and the relative rotation
+    theta += (omega_s - sum N_k omega_k) dt is held by M = -k_r theta, k_r = scale I* / dt^2, on
+    the slave and -N_k M on the segment's nodes."""
     j = wp.tid()
     h = dt[1]
     if h <= 0.0:
@@ -217,8 +224,9 @@ def tied_offset_forces(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w
     q3 = wp.vec3(x[seg[j, 3]] - xr)
     e1, e2, e3 = corotational_axes(wp.vec3(), q1, q2, q3)
     d = d0[j]
-    target = wj[1] * q1 + wj[2] * q2 + wj[3] * q3 + d[0] * e1 + d[1] * e2 + d[2] * e3
-    g = wp.vec3(x[s] - xr) - target
+    point = wj[1] * q1 + wj[2] * q2 + wj[3] * q3
+    xs = wp.vec3(x[s] - xr)
+    g = xs - point - (d[0] * e1 + d[1] * e2 + d[2] * e3)
     F = -(scale[j] * meff[j] / (h * h)) * g
     wp.atomic_add(f, s, F)
     wp.atomic_add(fc, s, F)
@@ -226,3 +234,35 @@ def tied_offset_forces(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w
         if wj[k] != 0.0:
             wp.atomic_sub(f, seg[j, k], wj[k] * F)
             wp.atomic_sub(fc, seg[j, k], wj[k] * F)
+    if rot[j] != 0:
+        om = omega[s]
+        for k in range(4):
+            om = om - wj[k] * omega[seg[j, k]]
+        th = theta[j] + om * h
+        theta[j] = th
+        M = -(scale[j] * ieff[j] / (h * h)) * th
+        C = wp.cross(xs - point, F)  # the couple of F and its reaction at the point
+        wp.atomic_add(moment, s, M)
+        for k in range(4):
+            if wj[k] != 0.0:
+                wp.atomic_sub(moment, seg[j, k], wj[k] * M)
+        # -C as a self-equilibrated set of nodal forces f_k = w x r_k on the segment
+        c = (q1 + q2 + q3) * 0.25
+        r0 = -c
+        r1 = q1 - c
+        r2 = q2 - c
+        r3 = q3 - c
+        J = (wp.dot(r0, r0) + wp.dot(r1, r1) + wp.dot(r2, r2) + wp.dot(r3, r3)) * wp.identity(n=3, dtype=float) - (
+            wp.outer(r0, r0) + wp.outer(r1, r1) + wp.outer(r2, r2) + wp.outer(r3, r3))
+        wv = wp.inverse(J) * (-C)
+        for k in range(4):
+            rk = r0
+            if k == 1:
+                rk = r1
+            elif k == 2:
+                rk = r2
+            elif k == 3:
+                rk = r3
+            fk = wp.cross(wv, rk)
+            wp.atomic_add(f, seg[j, k], fk)
+            wp.atomic_add(fc, seg[j, k], fk)
