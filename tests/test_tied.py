@@ -12,27 +12,31 @@ E, NU, RHO = 210.0, 0.3, 7.85e-6
 SIGMA = 0.1  # [GPa] applied axial stress
 
 
-def _tied_bars(load: bool, nyz: int = 3, slave_part: bool = False):
+def _tied_bars(load: bool, nyz: int = 3, slave_part: bool = False, gap: float = 0.0):
     """Bar A (10 x 2 x 2 hexes, 50 x 10 x 10 mm, x 0..50) and bar B (15 x 3 x 3 hexes, x 50..100):
     B's end face at x = 50 is tied to A's (non-matching meshes: 16 slave nodes on 4 segments).
     load: A's end x = 0 held in x, symmetry planes y = 0 and z = 0 (the tied slaves follow A's),
     SIGMA x 100 mm^2 on B's far end as consistent nodal forces, mass damping at about critical
-    for the first axial mode; else free, B moving at 1 mm/ms across the bars (y) and A at rest."""
+    for the first axial mode; else free, B moving at 1 mm/ms across the bars (y) and A at rest.
+    gap > 0: B starts ``gap`` further along x and its face is tied by the _OFFSET (penalty) form,
+    reach gap + 0.5 mm (its slaves are not moved, so the symmetry planes hold them too)."""
     b = wc.ModelBuilder()
     b.add_material_elastic(1, RHO, E, NU)
     b.add_section_solid(1)
     b.add_part(1, 1, 1)
     b.add_part(2, 1, 1)
     na, xa, _ = add_hex_block(b, 1, 10, 2, 2, (50.0, 10.0, 10.0))
-    nb, xb, gb = add_hex_block(b, 2, 15, nyz, nyz, (50.0, 10.0, 10.0), origin=(50.0, 0.0, 0.0), first_node=1000, first_element=1000)
+    nb, xb, gb = add_hex_block(b, 2, 15, nyz, nyz, (50.0, 10.0, 10.0), origin=(50.0 + gap, 0.0, 0.0), first_node=1000,
+                               first_element=1000)
     slaves = nb[gb[:, 0] == 0]
     b.add_node_set(7, slaves)
     # the slave side: the node set, or bar B as a part (its nodes within reach: the same 16)
-    b.add_tied_nodes_to_surface(1, {"parts": [2]} if slave_part else {"set": 7}, master_parts=[1])
+    b.add_tied_nodes_to_surface(1, {"parts": [2]} if slave_part else {"set": 7}, master_parts=[1],
+                                tolerance=gap + 0.5 if gap > 0.0 else 0.0, offset=gap > 0.0)
     if load:
         b.add_spc(na[np.isclose(xa[:, 0], 0.0)], True, False, False)
         for dof, k in ((1, False), (2, True)):
-            held = np.concatenate([na[np.isclose(xa[:, dof], 0.0)], nb[np.isclose(xb[:, dof], 0.0) & (gb[:, 0] > 0)]])
+            held = np.concatenate([na[np.isclose(xa[:, dof], 0.0)], nb[np.isclose(xb[:, dof], 0.0) & ((gb[:, 0] > 0) | (gap > 0.0))]])
             b.add_spc(held, False, not k, k)
         end = gb[:, 0] == 15
         # consistent forces of a uniform traction on the 3 x 3 face: area / 4 per element corner
@@ -143,11 +147,13 @@ def test_tie_input_errors():
     assert model.tie_count == 0
 
 
-def _lap_cantilever(rotations: bool):
-    """Strip A (shells, x 0..60, 10 mm wide, 1 mm thick, 12 x 2) clamped at x = 0, strip B (x
-    50..100, 10 x 3) in its plane, tied along B's edge x = 50 to A's surface (B's edge nodes at
-    y = 3.3, 6.7 fall between A's nodes). A tip force P on B's far edge (consistent shares),
-    ramped over 1 ms, mass damping at critical for the first bending mode (2 x 0.525 /ms)."""
+def _strips(gap: float, tie: str):
+    """Strip A (shells, x 0..60, 10 mm wide, 1 mm thick, 12 x 2) and strip B (x 50..100, 10 x 3)
+    ``gap`` above A's plane, B's edge x = 50 tied to A's surface (B's edge nodes at y = 3.3, 6.7
+    fall between A's nodes) by tie: 'nodes' (*CONTACT_TIED_NODES_TO_SURFACE), 'edge'
+    (_SHELL_EDGE_TO_SURFACE), 'offset' (_SHELL_EDGE_TO_SURFACE_OFFSET) or 'beam' (_BEAM_OFFSET);
+    reach gap + 0.5 mm for the penalty forms. Returns (builder, A's ids, A's coordinates, B's ids,
+    B's coordinates)."""
     from warpcrash.mesh import quad_grid
 
     b = wc.ModelBuilder()
@@ -156,19 +162,29 @@ def _lap_cantilever(rotations: bool):
     b.add_part(1, 1, 1)
     b.add_part(2, 1, 1)
     xa, qa = quad_grid((0.0, 0.0, 0.0), (60.0, 0.0, 0.0), (0.0, 10.0, 0.0), 12, 2)
-    xb, qb = quad_grid((50.0, 0.0, 0.0), (50.0, 0.0, 0.0), (0.0, 10.0, 0.0), 10, 3)
-    ida = np.arange(1, len(xa) + 1)
-    idb = np.arange(1001, 1001 + len(xb))
+    xb, qb = quad_grid((50.0, 0.0, gap), (50.0, 0.0, 0.0), (0.0, 10.0, 0.0), 10, 3)
+    ida, idb = np.arange(1, len(xa) + 1), np.arange(1001, 1001 + len(xb))
     b.add_nodes(ida, xa)
     b.add_nodes(idb, xb)
     b.add_shells(np.arange(1, len(qa) + 1), 1, ida[qa])
     b.add_shells(np.arange(1001, 1001 + len(qb)), 2, idb[qb])
-    b.add_spc(ida[np.isclose(xa[:, 0], 0.0)], True, True, True, True, True, True)
     edge = idb[np.isclose(xb[:, 0], 50.0)]
-    if rotations:
+    if tie == "nodes":
+        b.add_tied_nodes_to_surface(1, edge, master_parts=[1])
+    elif tie == "edge":
         b.add_tied_shell_edge_to_surface(1, edge, master_parts=[1])
     else:
-        b.add_tied_nodes_to_surface(1, edge, master_parts=[1])
+        b.add_tied_shell_edge_to_surface(1, edge, master_parts=[1], tolerance=gap + 0.5, offset=tie == "offset",
+                                         beam_offset=tie == "beam")
+    return b, ida, xa, idb, xb
+
+
+def _lap_cantilever(tie: str, gap: float = 0.0):
+    """_strips with A clamped at x = 0 and a tip force P on B's far edge (consistent shares),
+    ramped over 1 ms, mass damping at critical for the first bending mode (2 x 0.525 /ms).
+    Returns (builder, the tip's node ids)."""
+    b, ida, xa, idb, xb = _strips(gap, tie)
+    b.add_spc(ida[np.isclose(xa[:, 0], 0.0)], True, True, True, True, True, True)
     tip = np.isclose(xb[:, 0], 100.0)
     share = np.where(np.isclose(xb[tip, 1], 0.0) | np.isclose(xb[tip, 1], 10.0), 1.0 / 6.0, 1.0 / 3.0)
     b.add_curve(9, [0.0, 1.0, 1e6], [0.0, 1.0, 1.0])
@@ -193,7 +209,7 @@ def test_tied_shell_edge_carries_the_bending_moment(tmp_path):
 
     delta = CANTILEVER_P * 100.0 ** 3 / (3.0 * E * 10.0 / 12.0)
     for rotations in (True, False):
-        b, tip = _lap_cantilever(rotations)
+        b, tip = _lap_cantilever("edge" if rotations else "nodes")
         write(b.finalize("cpu"), str(tmp_path / "lap.k"))
         assert ("*CONTACT_TIED_SHELL_EDGE_TO_SURFACE_ID" in open(tmp_path / "lap.k").read()) == rotations
         model = read(str(tmp_path / "lap.k")).finalize("cpu")
@@ -239,36 +255,8 @@ GAP = 2.0  # [mm] bar B's end face from bar A's
 
 
 def _offset_bars(load: bool):
-    """Bar A (10 x 2 x 2 hexes, x 0..50) and bar B (15 x 3 x 3, x 50 + GAP .. 100 + GAP): B's
-    end face tied to A's across the gap by the _OFFSET form (16 slave nodes, tolerance 2.5 mm);
-    loaded and supported as _tied_bars (SIGMA on B's far end, A held at x = 0, symmetry planes,
-    mass damping), or free with B launched across A at 1 mm/ms."""
-    b = wc.ModelBuilder()
-    b.add_material_elastic(1, RHO, E, NU)
-    b.add_section_solid(1)
-    b.add_part(1, 1, 1)
-    b.add_part(2, 1, 1)
-    na, xa, _ = add_hex_block(b, 1, 10, 2, 2, (50.0, 10.0, 10.0))
-    nb, xb, gb = add_hex_block(b, 2, 15, 3, 3, (50.0, 10.0, 10.0), origin=(50.0 + GAP, 0.0, 0.0), first_node=1000,
-                               first_element=1000)
-    slaves = nb[gb[:, 0] == 0]
-    b.add_node_set(7, slaves)
-    b.add_tied_nodes_to_surface(1, {"set": 7}, master_parts=[1], tolerance=2.5, offset=True)
-    if load:
-        b.add_spc(na[np.isclose(xa[:, 0], 0.0)], True, False, False)
-        for dof, k in ((1, False), (2, True)):
-            held = np.concatenate([na[np.isclose(xa[:, dof], 0.0)], nb[np.isclose(xb[:, dof], 0.0)]])
-            b.add_spc(held, False, not k, k)
-        end = gb[:, 0] == 15
-        corners = (np.where(np.isin(gb[end, 1], (0, 3)), 1, 2) * np.where(np.isin(gb[end, 2], (0, 3)), 1, 2))
-        b.add_curve(9, [0.0, 0.02, 1e6], [0.0, 1.0, 1.0])
-        for nid, c in zip(nb[end], corners):
-            b.add_nodal_load([int(nid)], 1, 9, SIGMA * 100.0 / 9 / 4.0 * c)
-        b.controls.mass_damping = 160.0
-    else:
-        b.set_initial_velocity(nb, (0.0, 1.0, 0.0))
-    b.controls.end_time = 0.3
-    return b, na, nb, gb, slaves
+    """_tied_bars with B GAP further along x, tied across the gap by the _OFFSET form (16 slaves)."""
+    return _tied_bars(load, nyz=3, gap=GAP)
 
 
 def test_offset_tie_carries_the_stress_across_its_gap(tmp_path):
@@ -396,7 +384,7 @@ def test_offset_tie_holds_a_plate_to_a_rigid_body(tmp_path):
     assert abs(ub - ua) < 0.01 * ua, (ub, ua)
 
 
-def test_beam_offset_tie_carries_the_bending_moment_across_its_gap():
+def test_beam_offset_tie_carries_the_bending_moment_across_its_gap(tmp_path):
     """*CONTACT_TIED_SHELL_EDGE_TO_SURFACE_BEAM_OFFSET: the lap cantilever with strip B 2 mm above
     A (the gap kept) and its edge tied to A's surface. The tie holds B's rotation to A's through
     rotational springs, so the joint carries the moment P x 50 mm: the tip deflects as the one
@@ -405,45 +393,21 @@ def test_beam_offset_tie_carries_the_bending_moment_across_its_gap():
     the shells' bending, as the constraint form's test). With _OFFSET (rotations free) the edge
     is a hinge: 5 times the deflection or more. Through a deck (written, read back)."""
     from warpcrash.io.keyword import read, write
-    from warpcrash.mesh import quad_grid
 
-    import tempfile
     delta0 = CANTILEVER_P * 100.0 ** 3 / (3.0 * E * 10.0 / 12.0)
     for beam in (True, False):
-        b = wc.ModelBuilder()
-        b.add_material_elastic(1, RHO, E, NU)
-        b.add_section_shell(1, 1.0, nip=3)
-        b.add_part(1, 1, 1)
-        b.add_part(2, 1, 1)
-        xa, qa = quad_grid((0.0, 0.0, 0.0), (60.0, 0.0, 0.0), (0.0, 10.0, 0.0), 12, 2)
-        xb, qb = quad_grid((50.0, 0.0, 2.0), (50.0, 0.0, 0.0), (0.0, 10.0, 0.0), 10, 3)
-        ida, idb = np.arange(1, len(xa) + 1), np.arange(1001, 1001 + len(xb))
-        b.add_nodes(ida, xa)
-        b.add_nodes(idb, xb)
-        b.add_shells(np.arange(1, len(qa) + 1), 1, ida[qa])
-        b.add_shells(np.arange(1001, 1001 + len(qb)), 2, idb[qb])
-        b.add_spc(ida[np.isclose(xa[:, 0], 0.0)], True, True, True, True, True, True)
-        edge = idb[np.isclose(xb[:, 0], 50.0)]
-        b.add_tied_shell_edge_to_surface(1, edge, master_parts=[1], tolerance=2.5, offset=not beam, beam_offset=beam)
-        tip = np.isclose(xb[:, 0], 100.0)
-        share = np.where(np.isclose(xb[tip, 1], 0.0) | np.isclose(xb[tip, 1], 10.0), 1.0 / 6.0, 1.0 / 3.0)
-        b.add_curve(9, [0.0, 1.0, 1e6], [0.0, 1.0, 1.0])
-        for nid, w in zip(idb[tip], share):
-            b.add_nodal_load([int(nid)], 3, 9, CANTILEVER_P * w)
-        b.controls.mass_damping = 1.05
-        d = tempfile.mkdtemp()
-        write(b.finalize("cpu"), d + "/lap.k")
-        assert ("_BEAM_OFFSET_ID" in open(d + "/lap.k").read()) == beam
-        model = read(d + "/lap.k").finalize("cpu")
+        b, tip = _lap_cantilever("beam" if beam else "offset", gap=2.0)
+        write(b.finalize("cpu"), str(tmp_path / "lap.k"))
+        assert ("_BEAM_OFFSET_ID" in open(tmp_path / "lap.k").read()) == beam
+        model = read(str(tmp_path / "lap.k")).finalize("cpu")
         assert model.tpen_count == 4 and model.tpen_rot.numpy().tolist() == [int(beam)] * 4
         _, s = run_sampled(model, 20.0, every=2000)
-        uz = (s.x.numpy() - model.x0.numpy())[np.isin(model.node_ids, idb[tip]), 2]
+        uz = (s.x.numpy() - model.x0.numpy())[np.isin(model.node_ids, tip), 2]
         if beam:
             h2 = float(s.dt.numpy()[1]) ** 2
             k = (model.tpen_scale.numpy() * model.tpen_meff.numpy()).sum() / h2
             kr = (model.tpen_scale.numpy() * model.tpen_ieff.numpy()).sum() / h2
             delta = delta0 + CANTILEVER_P / k + 50.0 * 50.0 * CANTILEVER_P / kr
-            print("delta0", delta0, "springs", CANTILEVER_P / k, 2500 * CANTILEVER_P / kr, "uz", uz)
             assert np.max(np.abs(uz / delta - 1.0)) < 0.02, (uz, delta, delta0)
         else:
             assert uz.mean() > 5.0 * delta0, (uz, delta0)
@@ -455,24 +419,9 @@ def test_beam_offset_tie_keeps_angular_momentum():
     so the angular momentum sum (m x cross v + I omega) stays the initial one (1e-6 of |L|:
     float32 forces; 2.5e-8 measured); _OFFSET does not carry that couple, as LS-DYNA's, and its
     angular momentum drifts (more than 1e-3 of |L| here: the check can tell)."""
-    from warpcrash.mesh import quad_grid
-
     dev = {}
     for beam in (True, False):
-        b = wc.ModelBuilder()
-        b.add_material_elastic(1, RHO, E, NU)
-        b.add_section_shell(1, 1.0, nip=3)
-        b.add_part(1, 1, 1)
-        b.add_part(2, 1, 1)
-        xa, qa = quad_grid((0.0, 0.0, 0.0), (60.0, 0.0, 0.0), (0.0, 10.0, 0.0), 12, 2)
-        xb, qb = quad_grid((50.0, 0.0, 3.0), (50.0, 0.0, 0.0), (0.0, 10.0, 0.0), 10, 3)
-        ida, idb = np.arange(1, len(xa) + 1), np.arange(1001, 1001 + len(xb))
-        b.add_nodes(ida, xa)
-        b.add_nodes(idb, xb)
-        b.add_shells(np.arange(1, len(qa) + 1), 1, ida[qa])
-        b.add_shells(np.arange(1001, 1001 + len(qb)), 2, idb[qb])
-        b.add_tied_shell_edge_to_surface(1, idb[np.isclose(xb[:, 0], 50.0)], master_parts=[1], tolerance=3.5,
-                                         offset=not beam, beam_offset=beam)
+        b, _, _, idb, _ = _strips(3.0, "beam" if beam else "offset")
         b.set_initial_velocity(list(idb), (1.0, 0.0, 0.5))
         model = b.finalize("cpu")
         m, inr = model.node_mass_host, model.inertia.numpy()
