@@ -20,6 +20,10 @@
 #   diverge truck_diverge.py: one cycle on cuda from each CPU state in diag/ (state_K.npz), then
 #           the fine linear track's first 1000 cycles with and without graphs, nodal states
 #           at checkpoints, compared there with diag/diverge_cpu.npz (the CPU's, where carried)
+#   cmap    contact_work_map.py: the fine idle's contact work per node and part at 10 and 30 ms
+#           (a contact that makes energy names its nodes)
+#   heading truck_heading.py: the fine linear track's body yaw and steering angles, 0.7 s
+#           (+ $HEADING_ARGS, e.g. "--param CRGYPOS=38")
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=18), results in $OUT/lt
 #   idle    the fine-mesh idle run, results in $OUT/idle
 # Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).
@@ -58,6 +62,8 @@ for st in "$@"; do
             timeout ${T_diverge:-300} python3 benchmarks/truck_diverge.py --device cuda --out "$OUT" --no-graph &&
             for f in diag/diverge_cpu.npz; do [ -f "$f" ] && python3 benchmarks/truck_diverge.py --compare "$OUT/diverge_cuda.npz" "$f" &&
             python3 benchmarks/truck_diverge.py --compare "$OUT/diverge_cuda_nograph.npz" "$f"; done; rm -f "$OUT"/diverge_*.npz ;;
+    cmap)   timeout ${T_cmap:-200} python3 benchmarks/contact_work_map.py --scenario idle --times 10,30 --out "$OUT" ;;
+    heading) timeout ${T_heading:-300} python3 benchmarks/truck_heading.py ${HEADING_ARGS:-} ;;
     lt|idle) sc=$st; [ $st = lt ] && sc=linear_track
             T=T_$st; WARPCRASH_TRUCK_H=18 timeout ${!T:-540} python3 -m warpcrash.cli run scenarios/$sc.py \
               --device cuda --out "$OUT/$st" && python3 -m warpcrash.vehicles.checks $sc "$OUT/$st" --h 18 ;;
