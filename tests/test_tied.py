@@ -151,8 +151,8 @@ def _strips(gap: float, tie: str):
     """Strip A (shells, x 0..60, 10 mm wide, 1 mm thick, 12 x 2) and strip B (x 50..100, 10 x 3)
     ``gap`` above A's plane, B's edge x = 50 tied to A's surface (B's edge nodes at y = 3.3, 6.7
     fall between A's nodes) by tie: 'nodes' (*CONTACT_TIED_NODES_TO_SURFACE), 'edge'
-    (_SHELL_EDGE_TO_SURFACE), 'offset' (_SHELL_EDGE_TO_SURFACE_OFFSET) or 'beam' (_BEAM_OFFSET);
-    reach gap + 0.5 mm for the penalty forms. Returns (builder, A's ids, A's coordinates, B's ids,
+    (_SHELL_EDGE_TO_SURFACE), 'offset' (_SHELL_EDGE_TO_SURFACE_OFFSET), 'beam' (_BEAM_OFFSET) or
+    'constrained' (_CONSTRAINED_OFFSET); reach gap + 0.5 mm for the offset forms. Returns (builder, A's ids, A's coordinates, B's ids,
     B's coordinates)."""
     from warpcrash.mesh import quad_grid
 
@@ -175,7 +175,7 @@ def _strips(gap: float, tie: str):
         b.add_tied_shell_edge_to_surface(1, edge, master_parts=[1])
     else:
         b.add_tied_shell_edge_to_surface(1, edge, master_parts=[1], tolerance=gap + 0.5, offset=tie == "offset",
-                                         beam_offset=tie == "beam")
+                                         beam_offset=tie == "beam", constrained_offset=tie == "constrained")
     return b, ida, xa, idb, xb
 
 
@@ -441,3 +441,41 @@ def test_beam_offset_needs_rotational_degrees_of_freedom():
     b.add_tied_shell_edge_to_surface(3, {"set": 7}, master_parts=[1], tolerance=2.5, beam_offset=True)
     with pytest.raises(wc.InputError, match=r"SHELL_EDGE_TO_SURFACE_BEAM_OFFSET 3: slave node \d+ or its master segment"):
         b.finalize("cpu")
+
+
+def test_constrained_offset_tie_keeps_its_gap_and_carries_the_moment(tmp_path):
+    """*CONTACT_TIED_SHELL_EDGE_TO_SURFACE_CONSTRAINED_OFFSET, the constraint form that keeps the
+    gap: the lap cantilever with B 2 mm above A deflects as the one strip, P L^3 / (3 E I), within
+    2% (no spring compliance here: as the coplanar constraint test), every slave stays at its
+    point plus its turned offset (1e-5 mm), 2 mm off A; free strips tugged through the offset keep
+    their angular momentum (1e-6: the segment takes the moment of the slave's force's offset).
+    Through a deck."""
+    from warpcrash.io.keyword import read, write
+
+    delta = CANTILEVER_P * 100.0 ** 3 / (3.0 * E * 10.0 / 12.0)
+    b, tip = _lap_cantilever("constrained", gap=2.0)
+    write(b.finalize("cpu"), str(tmp_path / "lap.k"))
+    assert "*CONTACT_TIED_SHELL_EDGE_TO_SURFACE_CONSTRAINED_OFFSET_ID" in open(tmp_path / "lap.k").read()
+    model = read(str(tmp_path / "lap.k")).finalize("cpu")
+    assert model.tie_count == 4 and model.tpen_count == 0
+    assert np.allclose(np.abs(model.tie_d0.numpy()[:, 2]), 2.0, atol=1e-5)
+    _, s = run_sampled(model, 20.0, every=2000)
+    x = s.x.numpy()
+    uz = (x - model.x0.numpy())[np.isin(model.node_ids, tip), 2]
+    assert np.max(np.abs(uz / delta - 1.0)) < 0.02, (uz, delta)
+    sl, seg, w = model.tie_slave.numpy(), model.tie_seg.numpy(), model.tie_w.numpy()
+    from warpcrash.constraints import segment_frame_np
+
+    R = segment_frame_np(x[seg])
+    target = np.einsum("na,nak->nk", w, x[seg]) + np.einsum("nji,nj->ni", R, model.tie_d0.numpy())
+    assert np.abs(x[sl] - target).max() < 1e-5
+
+    b, _, _, idb, _ = _strips(3.0, "constrained")
+    b.set_initial_velocity(list(idb), (1.0, 0.0, 0.5))
+    model = b.finalize("cpu")
+    m, inr = model.node_mass_kinetic, model.inertia.numpy()
+    rec = []
+    run_sampled(model, 2.0, every=20, sample=lambda s, t: rec.append(
+        (m[:, None] * np.cross(s.x.numpy(), s.v.numpy())).sum(axis=0) + (inr[:, None] * s.omega.numpy()).sum(axis=0)))
+    rec = np.array(rec)
+    assert np.abs(rec - rec[0]).max() < 1e-6 * np.linalg.norm(rec[0]), np.abs(rec - rec[0]).max(axis=0)

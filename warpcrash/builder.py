@@ -866,7 +866,7 @@ class ModelBuilder:
 
     def add_tied_shell_edge_to_surface(self, cid: int, slave_nodes, master_parts=None, master_segments=None,
                                        tolerance: float = 0.0, offset: bool = False, sfs: float = 1.0,
-                                       beam_offset: bool = False) -> int:
+                                       beam_offset: bool = False, constrained_offset: bool = False) -> int:
         """*CONTACT_TIED_SHELL_EDGE_TO_SURFACE (constraint form): as add_tied_nodes_to_surface, and
         the slave nodes' rotations are tied too (omega_s = sum N_k omega_k, their rotational
         inertia and moments carried by the segment's nodes): a shell edge tied onto a shell
@@ -876,15 +876,16 @@ class ModelBuilder:
         _BEAM_OFFSET (penalty) form: the offset kept as by _OFFSET, the slave's rotation held to the
         segment's by a rotational spring and the offset's moment carried (a lap joint with a gap
         carries bending); slave and segment nodes need rotational degrees of freedom (shell, beam
-        or rigid-body nodes)."""
+        or rigid-body nodes). ``constrained_offset``: _CONSTRAINED_OFFSET, the constraint form
+        keeping the gap (see add_tied_nodes_to_surface), rotations tied."""
         offset = offset or beam_offset
         return self.add_tied_nodes_to_surface(cid, slave_nodes, master_parts, master_segments, tolerance,
                                               rotations=not offset, offset=offset, sfs=sfs, shell_edge=True,
-                                              moments=beam_offset)
+                                              moments=beam_offset, constrained_offset=constrained_offset)
 
     def add_tied_nodes_to_surface(self, cid: int, slave_nodes, master_parts=None, master_segments=None,
                                   tolerance: float = 0.0, rotations: bool = False, offset: bool = False, sfs: float = 1.0,
-                                  shell_edge: bool = False, moments: bool = False) -> int:
+                                  shell_edge: bool = False, moments: bool = False, constrained_offset: bool = False) -> int:
         """*CONTACT_TIED_NODES_TO_SURFACE (constraint form): each slave node (ids, {'set': sid}, or
         {'parts': [pid, ...]}: the nodes of those parts' elements)
         within ``tolerance`` [mm] of a master segment (shells and exterior solid faces of
@@ -899,15 +900,21 @@ class ModelBuilder:
         stay where they are and keep their offset from their closest points (in the segment's
         corotational axes) through a spring k = 0.1 SFS m* / dt^2 (``sfs``: card 3 SFS); rotations
         free; rigid parts, SPCs and nodes tied more than once are allowed; the spring's work is in
-        the sliding energy (kernels.constraints.tied_offset_forces)."""
+        the sliding energy (kernels.constraints.tied_offset_forces).
+
+        ``constrained_offset`` (_CONSTRAINED_OFFSET): the constraint form, but the slave node is not
+        moved: it keeps its offset from its closest point in the segment's corotational axes (x_s =
+        sum N_k x_k + R d0), and the segment takes the moment of its force's offset too."""
         edge = shell_edge or rotations or moments
-        form = "_BEAM_OFFSET" if moments else ("_OFFSET" if offset else "")
+        form = "_BEAM_OFFSET" if moments else ("_OFFSET" if offset else ("_CONSTRAINED_OFFSET" if constrained_offset else ""))
         key = f"*CONTACT_TIED_{'SHELL_EDGE' if edge else 'NODES'}_TO_SURFACE{form} {cid}"
         offset = offset or moments
         if tolerance < 0.0:
             raise InputError(f"{key}: tolerance {tolerance} must be >= 0")
         if offset and rotations:
             raise InputError(f"{key}: the _OFFSET (penalty) form ties translations only")
+        if offset and constrained_offset:
+            raise InputError(f"{key}: _CONSTRAINED_OFFSET is the constraint form, not a penalty (_OFFSET) one")
         if not sfs > 0.0:
             raise InputError(f"{key}: SFS {sfs} must be > 0")
         msegs = self._segments_of(master_segments, key)
@@ -921,7 +928,8 @@ class ModelBuilder:
                 raise InputError(f"{key}: needs slave nodes")
         self.ties.append(dict(cid=cid, slave=sl, master=None if not master_parts else [int(p) for p in master_parts],
                               master_segs=msegs, tolerance=float(tolerance), rotations=bool(rotations), offset=bool(offset),
-                              sfs=float(sfs), shell_edge=bool(edge), moments=bool(moments)))
+                              sfs=float(sfs), shell_edge=bool(edge), moments=bool(moments),
+                              constrained_offset=bool(constrained_offset)))
         return cid
 
     def add_history_nodes(self, nids) -> None:
@@ -1671,6 +1679,7 @@ class ModelBuilder:
             tie_seg=arr(ties[1] if ties else np.zeros((0, 4), np.int32), int),
             tie_w=arr(ties[2] if ties else np.zeros((0, 4), np.float32), wp.vec4),
             tie_rot=arr(ties[3] if ties else np.zeros(0, np.int32), int),
+            tie_d0=arr(ties[5] if ties else np.zeros((0, 3), np.float32), wp.vec3),
             tie_count=len(ties[0]) if ties else 0,
             tpen_slave=arr(tpen[0] if tpen else np.zeros(0, np.int32), int),
             tpen_seg=arr(tpen[1] if tpen else np.zeros((0, 4), np.int32), int),

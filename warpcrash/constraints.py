@@ -158,7 +158,8 @@ def _shell_node_half(nn, sh_nodes, sh_t):
 
 
 def _tie_key(t) -> str:
-    form = "_BEAM_OFFSET" if t.get("moments") else ("_OFFSET" if t.get("offset") else "")
+    form = "_BEAM_OFFSET" if t.get("moments") else ("_OFFSET" if t.get("offset") else
+                                                    ("_CONSTRAINED_OFFSET" if t.get("constrained_offset") else ""))
     return (f"*CONTACT_TIED_{'SHELL_EDGE' if t.get('rotations') or t.get('shell_edge') else 'NODES'}_TO_SURFACE"
             f"{form} {t['cid']}")
 
@@ -284,7 +285,7 @@ def build_ties(b, node_ids, xyz, v0, node_mass, inertia, bc_mask, pm_index, rbs,
     for untied slave nodes. part_nodes(pids, key): the node indices of parts (SSTYP 2 / 3)."""
     nn = len(xyz)
     node_half = _shell_node_half(nn, sh_nodes, sh_t)
-    slaves, segs, weights, tids, rots, notes = [], [], [], [], [], []
+    slaves, segs, weights, tids, rots, offs, notes = [], [], [], [], [], [], []
     for t, ids, seg, w in _tie_search(b, [t for t in b.ties if not t.get("offset")], node_ids, xyz, node_half, node_index,
                                       part_index, surface, sh_nodes, sh_t, all_faces, part_nodes, notes):
         slaves.append(ids)
@@ -292,6 +293,7 @@ def build_ties(b, node_ids, xyz, v0, node_mass, inertia, bc_mask, pm_index, rbs,
         weights.append(w)
         tids += [t["cid"]] * len(ids)
         rots += [int(t.get("rotations", False))] * len(ids)
+        offs += [bool(t.get("constrained_offset", False))] * len(ids)
     if not slaves:
         return None, notes
     sl = np.concatenate(slaves)
@@ -324,9 +326,16 @@ def build_ties(b, node_ids, xyz, v0, node_mass, inertia, bc_mask, pm_index, rbs,
         r = rot != 0
         np.add.at(inertia, seg[r].reshape(-1), (w[r] * inr[sl[r]][:, None]).reshape(-1))
         inertia[sl[r]] = 0.0
-    xyz[sl] = np.einsum("na,nak->nk", w, xyz[seg])
+    # _CONSTRAINED_OFFSET slaves keep their offset (in the segment's axes); the others move onto the surface
+    keep = np.asarray(offs, bool)
+    d0 = np.zeros((len(sl), 3))
+    if keep.any():
+        R0 = segment_frame_np(xyz[seg[keep]])
+        d0[keep] = np.einsum("nij,nj->ni", R0, xyz[sl[keep]] - np.einsum("na,nak->nk", w[keep], xyz[seg[keep]]))
+    xyz[sl[~keep]] = np.einsum("na,nak->nk", w[~keep], xyz[seg[~keep]])
     v0[sl] = np.einsum("na,nak->nk", w, v0[seg])
     np.add.at(node_mass, seg.reshape(-1), (w * node_mass[sl][:, None]).reshape(-1))
     node_mass[sl] = 0.0
-    return (sl.astype(np.int32), seg.astype(np.int32), w.astype(np.float32), rot, np.asarray(tids, np.int64)), notes
+    return (sl.astype(np.int32), seg.astype(np.int32), w.astype(np.float32), rot, np.asarray(tids, np.int64),
+            d0.astype(np.float32)), notes
 

@@ -262,6 +262,7 @@ class Model:
     tie_seg: wp.array = None
     tie_w: wp.array = None
     tie_rot: wp.array = None  # 1: the slave's rotation tied too (*CONTACT_TIED_SHELL_EDGE_TO_SURFACE)
+    tie_d0: wp.array = None  # _CONSTRAINED_OFFSET: the slave's offset in its segment's corotational axes (vec3; else 0)
     tie_count: int = 0
     # *CONTACT_TIED_..._TO_SURFACE_OFFSET (penalty): slave node, segment nodes (n, 4), weights
     # (vec4), offset in the segment's axes (vec3), spring scale 0.1 SFS, m*, tie id (host)

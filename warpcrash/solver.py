@@ -325,7 +325,7 @@ class ExplicitSolver:
                               m.tpen_ieff, s.x, s.omega, s.dt],
                       outputs=[s.f, s.fc, s.moment, s.tpen_theta], device=m.device)
         if m.tie_count:  # last: the tied slaves' whole force, contact and constraints included, to their segments
-            wp.launch(tied_force_transfer, m.tie_count, inputs=[m.tie_slave, m.tie_seg, m.tie_w, m.tie_rot],
+            wp.launch(tied_force_transfer, m.tie_count, inputs=[m.tie_slave, m.tie_seg, m.tie_w, m.tie_rot, m.tie_d0, s.x],
                       outputs=[s.f, s.moment, s.f_press], device=m.device)
 
     def time_step(self, s: State) -> None:
@@ -379,7 +379,7 @@ class ExplicitSolver:
             device=m.device,
         )
         if m.tie_count:  # the tied slave nodes at their segments' points
-            wp.launch(tied_slave_motion, m.tie_count, inputs=[m.tie_slave, m.tie_seg, m.tie_w, m.tie_rot],
+            wp.launch(tied_slave_motion, m.tie_count, inputs=[m.tie_slave, m.tie_seg, m.tie_w, m.tie_rot, m.tie_d0],
                       outputs=[s.x, s.v, s.a, s.omega, s.alpha], device=m.device)
         if self._moving_walls:
             # fixed-order sums of the nodal wall forces: a block per WALL_CHUNK nodes, then a block per wall

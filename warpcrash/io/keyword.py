@@ -1492,14 +1492,15 @@ def _contact_tied(c: Ctx) -> None:
     follow it (builder.add_tied_nodes_to_surface). With _OFFSET (either kind): the penalty form,
     slave nodes keep their offsets, translations only; card 3's SFS scales its spring.
     _SHELL_EDGE_TO_SURFACE_BEAM_OFFSET: the penalty form with the rotations held and the offset's
-    moment carried."""
+    moment carried. _CONSTRAINED_OFFSET (either kind): the constraint form keeping the gap."""
     k0 = 1 if c.option == "ID" else 0
     c.need(k0 + 1)
     cid = c.ints(0, ["cid"])[0] if c.option == "ID" else len(c.r.b.contacts) + len(c.r.b.ties) + 1
     ssid, msid, sstyp, mstyp = c.ints(k0, ["ssid", "msid", "sstyp", "mstyp"])
     card = c.cards[k0]
     tr, b = c.tr, c.r.b
-    offset = c.name.endswith("_OFFSET")
+    constrained = c.name.endswith("_CONSTRAINED_OFFSET")
+    offset = c.name.endswith("_OFFSET") and not constrained
     beam = c.name.endswith("_BEAM_OFFSET")
     sfs, tol = 1.0, 0.0
     if len(c.cards) > k0 + 2 and c.cards[k0 + 2].text.strip():
@@ -1533,7 +1534,7 @@ def _contact_tied(c: Ctx) -> None:
             slave = {"parts": [int(p) for p in b.part_sets[ssid + tr.off("set")]]}
         edge = c.name.startswith("CONTACT_TIED_SHELL_EDGE")
         _guard(c, card, b.add_tied_nodes_to_surface, cid, slave, **master, tolerance=tol, rotations=edge and not offset,
-               offset=offset, sfs=sfs, shell_edge=edge, moments=beam)
+               offset=offset, sfs=sfs, shell_edge=edge, moments=beam, constrained_offset=constrained)
 
     c.r._deferred.append(apply)
 
@@ -1773,6 +1774,8 @@ HANDLERS = {
     "CONTACT_TIED_NODES_TO_SURFACE_OFFSET": _contact_tied,
     "CONTACT_TIED_SHELL_EDGE_TO_SURFACE_OFFSET": _contact_tied,
     "CONTACT_TIED_SHELL_EDGE_TO_SURFACE_BEAM_OFFSET": _contact_tied,
+    "CONTACT_TIED_SHELL_EDGE_TO_SURFACE_CONSTRAINED_OFFSET": _contact_tied,
+    "CONTACT_TIED_NODES_TO_SURFACE_CONSTRAINED_OFFSET": _contact_tied,
     "CONTROL_SHELL": _control_shell,
     "CONTROL_CONTACT": _control_contact,
     "INTEGRATION_BEAM": _integration_beam,

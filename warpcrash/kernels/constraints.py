@@ -127,15 +127,84 @@ def joint_stiffness_torques(bodies: wp.array2d(dtype=int), axis: wp.array(dtype=
     angle[j] = float(th)
 
 
+@wp.func
+def couple_nodal_forces(q1: wp.vec3, q2: wp.vec3, q3: wp.vec3, C: wp.vec3):
+    # a moment C on a segment (nodes at 0, q1, q2, q3) as self-equilibrated nodal forces
+    # f_k = w x r_k, J w = C (r_k from the centre, J = sum |r_k|^2 I - r_k r_k^T): sum f_k = 0,
+    # sum r_k x f_k = C
+    c = (q1 + q2 + q3) * 0.25
+    r0 = -c
+    r1 = q1 - c
+    r2 = q2 - c
+    r3 = q3 - c
+    J = (wp.dot(r0, r0) + wp.dot(r1, r1) + wp.dot(r2, r2) + wp.dot(r3, r3)) * wp.identity(n=3, dtype=float) - (
+        wp.outer(r0, r0) + wp.outer(r1, r1) + wp.outer(r2, r2) + wp.outer(r3, r3))
+    om = wp.inverse(J) * C
+    return wp.cross(om, r0), wp.cross(om, r1), wp.cross(om, r2), wp.cross(om, r3)
+
+
+@wp.func
+def add_segment_forces(f: wp.array(dtype=wp.vec3), seg: wp.array2d(dtype=int), j: int, h0: wp.vec3, h1: wp.vec3,
+                       h2: wp.vec3, h3: wp.vec3):
+    wp.atomic_add(f, seg[j, 0], h0)
+    wp.atomic_add(f, seg[j, 1], h1)
+    wp.atomic_add(f, seg[j, 2], h2)
+    wp.atomic_add(f, seg[j, 3], h3)
+
+
+@wp.func
+def normal_offset_forces(q1: wp.vec3, q2: wp.vec3, q3: wp.vec3, dn: float, F: wp.vec3):
+    # the nodal forces (d o / d x_k)^T F of an offset o = dn e3 along the segment's normal, e3 =
+    # n / |n|, n = a x b (a = q2 - q0, b = q3 - q1; q0 = 0): with u = dn (I - e3 e3^T) F / |n|,
+    # d(o . F) = da . (b x u) + db . (u x a), so q2 takes b x u, q0 its opposite, q3 u x a, q1 its
+    # opposite (the transpose of the offset's kinematics: the constraint stays conservative)
+    a = q2
+    b = q3 - q1
+    n = wp.cross(a, b)
+    ln = wp.length(n)
+    e3 = n / ln
+    u = (dn / ln) * (F - wp.dot(F, e3) * e3)
+    ga = wp.cross(b, u)
+    gb = wp.cross(u, a)
+    return -ga, -gb, ga, gb
+
+
+@wp.func
+def offset_reaction(q1: wp.vec3, q2: wp.vec3, q3: wp.vec3, d: wp.vec3, Ft: wp.vec3):
+    # the segment's nodal forces, beyond their N_k shares, of a force Ft at the tip of its offset
+    # arm o = R d: the normal part's (d o / d x_k)^T Ft (normal_offset_forces) and the in-plane
+    # part's moment as a couple (couple_nodal_forces)
+    g0, g1, g2, g3 = normal_offset_forces(q1, q2, q3, d[2], Ft)
+    e1, e2, e3 = corotational_axes(wp.vec3(), q1, q2, q3)
+    f0, f1, f2, f3 = couple_nodal_forces(q1, q2, q3, wp.cross(d[0] * e1 + d[1] * e2, Ft))
+    return g0 + f0, g1 + f1, g2 + f2, g3 + f3
+
+
+@wp.func
+def segment_offset(x: wp.array(dtype=wp.vec3d), seg: wp.array2d(dtype=int), j: int, d: wp.vec3):
+    # a tie's offset d (in its segment's corotational axes) in global axes, and the segment's
+    # nodes relative to its first (float32)
+    xr = x[seg[j, 0]]
+    q1 = wp.vec3(x[seg[j, 1]] - xr)
+    q2 = wp.vec3(x[seg[j, 2]] - xr)
+    q3 = wp.vec3(x[seg[j, 3]] - xr)
+    e1, e2, e3 = corotational_axes(wp.vec3(), q1, q2, q3)
+    return d[0] * e1 + d[1] * e2 + d[2] * e3, q1, q2, q3
+
+
 @wp.kernel
 def tied_force_transfer(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w: wp.array(dtype=wp.vec4),
-                        rot: wp.array(dtype=int), f: wp.array(dtype=wp.vec3), moment: wp.array(dtype=wp.vec3),
-                        f_press: wp.array(dtype=wp.vec3)):
+                        rot: wp.array(dtype=int), d0: wp.array(dtype=wp.vec3), x: wp.array(dtype=wp.vec3d),
+                        f: wp.array(dtype=wp.vec3), moment: wp.array(dtype=wp.vec3), f_press: wp.array(dtype=wp.vec3)):
     """*CONTACT_TIED_NODES_TO_SURFACE (constraint form): a tied slave node's force goes to its
     segment's nodes, f_k += N_k f_s (N_k the slave's shape function weights on the segment; its
     mass went to them at setup, m_k += N_k m_s), and f_s = 0; with its rotation tied
     (*CONTACT_TIED_SHELL_EDGE_TO_SURFACE) its moment too, M_k += N_k M_s (inertia likewise), and
-    its share of segment pressure loads."""
+    its share of segment pressure loads. _CONSTRAINED_OFFSET (d0 != 0): the slave sits at the
+    offset o = R d0 from its point, so its force also reaches the segment's nodes through the
+    offset's kinematics (offset_reaction: the transpose of x_s = sum N_k x_k + R d0 for the
+    normal part; a least-norm couple for the in-plane part, which was not stable as a couple on
+    the normal part: the lap cantilever fluttered)."""
     j = wp.tid()
     s = slave[j]
     F = f[s]
@@ -158,15 +227,23 @@ def tied_force_transfer(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), 
                 wp.atomic_add(f_press, seg[j, k], P * wj[k])
             if r != 0:
                 wp.atomic_add(moment, seg[j, k], M * wj[k])
+    d = d0[j]
+    if d[0] != 0.0 or d[1] != 0.0 or d[2] != 0.0:
+        o, q1, q2, q3 = segment_offset(x, seg, j, d)
+        h0, h1, h2, h3 = offset_reaction(q1, q2, q3, d, F + P)
+        add_segment_forces(f, seg, j, h0, h1, h2, h3)
 
 
 @wp.kernel
 def tied_slave_motion(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w: wp.array(dtype=wp.vec4),
-                      rot: wp.array(dtype=int), x: wp.array(dtype=wp.vec3d), v: wp.array(dtype=wp.vec3d),
-                      a: wp.array(dtype=wp.vec3), omega: wp.array(dtype=wp.vec3), alpha: wp.array(dtype=wp.vec3)):
+                      rot: wp.array(dtype=int), d0: wp.array(dtype=wp.vec3), x: wp.array(dtype=wp.vec3d),
+                      v: wp.array(dtype=wp.vec3d), a: wp.array(dtype=wp.vec3), omega: wp.array(dtype=wp.vec3),
+                      alpha: wp.array(dtype=wp.vec3)):
     """The tied slave node at its segment point: x_s = sum N_k x_k (relative to the segment's first
     node, so float32 weights keep float64 positions), v_s = sum N_k v_k, a_s = sum N_k a_k; a
-    tied rotation omega_s = sum N_k omega_k (and alpha)."""
+    tied rotation omega_s = sum N_k omega_k (and alpha). _CONSTRAINED_OFFSET: x_s also adds the
+    offset o = R d0 (R the segment's corotational axes) and v_s the rate of its normal part,
+    dn (I - e3 e3^T) n' / |n|, from the segment's node velocities."""
     j = wp.tid()
     s = slave[j]
     wj = w[j]
@@ -187,6 +264,17 @@ def tied_slave_motion(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w:
         if r != 0:
             om = om + wj[k] * omega[nk]
             al = al + wj[k] * alpha[nk]
+    d = d0[j]
+    if d[0] != 0.0 or d[1] != 0.0 or d[2] != 0.0:
+        o, q1, q2, q3 = segment_offset(x, seg, j, d)
+        dx = dx + wp.vec3d(o)
+        a_ = q2
+        b_ = q3 - q1
+        n = wp.cross(a_, b_)
+        ln = wp.length(n)
+        e3 = n / ln
+        ndot = wp.cross(wp.vec3(v[seg[j, 2]] - v[n0]), b_) + wp.cross(a_, wp.vec3(v[seg[j, 3]] - v[seg[j, 1]]))
+        vs = vs + wp.vec3d((d[2] / ln) * (ndot - wp.dot(ndot, e3) * e3))
     x[s] = x0 + dx
     v[s] = vs
     a[s] = acc
@@ -205,28 +293,22 @@ def tied_offset_forces(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w
     from its segment point, g = x_s - (sum N_k x_k + R d0) (R the segment's corotational axes,
     d0 the offset in them at setup), by F = -k g, k = scale m* / dt^2 (as joints), on the slave and
     -N_k F on the segment's nodes; also added to fc, so that the node update books the spring's
-    work with the contacts' (glstat sliding energy). _BEAM_OFFSET (rot 1): the segment also takes
-    the offset's moment -C, C = o x F (o = x_s - the point: F and its reaction form that couple),
-    as forces on its nodes, f_k = w x r_k with J w = -C (r_k from the segment's centre,
-    J = sum (|r_k|^2 I - r_k r_k^T)): the arm turns with the segment's nodes' positions (R), so
-    its moment goes to them, not to their rotations; and the relative rotation
-    theta += (omega_s - sum N_k omega_k) dt is held by M = -k_r theta, k_r = scale I* / dt^2, on
-    the slave and -N_k M on the segment's nodes."""
+    work with the contacts' (glstat sliding energy). _BEAM_OFFSET (rot 1): the arm's reaction -F
+    goes to the segment through the offset's kinematics too (offset_reaction: the normal part's
+    exact transpose, the in-plane part's couple), so that F and its reaction form no couple and
+    the spring stays conservative; and the relative rotation theta += (omega_s - sum N_k omega_k)
+    dt is held by M = -k_r theta, k_r = scale I* / dt^2, on the slave and -N_k M on the segment's
+    nodes."""
     j = wp.tid()
     h = dt[1]
     if h <= 0.0:
         return
     s = slave[j]
     wj = w[j]
-    xr = x[seg[j, 0]]  # segment geometry relative to its first node (float32 near the tie)
-    q1 = wp.vec3(x[seg[j, 1]] - xr)
-    q2 = wp.vec3(x[seg[j, 2]] - xr)
-    q3 = wp.vec3(x[seg[j, 3]] - xr)
-    e1, e2, e3 = corotational_axes(wp.vec3(), q1, q2, q3)
-    d = d0[j]
+    o, q1, q2, q3 = segment_offset(x, seg, j, d0[j])  # segment geometry relative to its first node
     point = wj[1] * q1 + wj[2] * q2 + wj[3] * q3
-    xs = wp.vec3(x[s] - xr)
-    g = xs - point - (d[0] * e1 + d[1] * e2 + d[2] * e3)
+    xs = wp.vec3(x[s] - x[seg[j, 0]])
+    g = xs - point - o
     F = -(scale[j] * meff[j] / (h * h)) * g
     wp.atomic_add(f, s, F)
     wp.atomic_add(fc, s, F)
@@ -241,28 +323,10 @@ def tied_offset_forces(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w
         th = theta[j] + om * h
         theta[j] = th
         M = -(scale[j] * ieff[j] / (h * h)) * th
-        C = wp.cross(xs - point, F)  # the couple of F and its reaction at the point
         wp.atomic_add(moment, s, M)
         for k in range(4):
             if wj[k] != 0.0:
                 wp.atomic_sub(moment, seg[j, k], wj[k] * M)
-        # -C as a self-equilibrated set of nodal forces f_k = w x r_k on the segment
-        c = (q1 + q2 + q3) * 0.25
-        r0 = -c
-        r1 = q1 - c
-        r2 = q2 - c
-        r3 = q3 - c
-        J = (wp.dot(r0, r0) + wp.dot(r1, r1) + wp.dot(r2, r2) + wp.dot(r3, r3)) * wp.identity(n=3, dtype=float) - (
-            wp.outer(r0, r0) + wp.outer(r1, r1) + wp.outer(r2, r2) + wp.outer(r3, r3))
-        wv = wp.inverse(J) * (-C)
-        for k in range(4):
-            rk = r0
-            if k == 1:
-                rk = r1
-            elif k == 2:
-                rk = r2
-            elif k == 3:
-                rk = r3
-            fk = wp.cross(wv, rk)
-            wp.atomic_add(f, seg[j, k], fk)
-            wp.atomic_add(fc, seg[j, k], fk)
+        h0, h1, h2, h3 = offset_reaction(q1, q2, q3, d0[j], -F)  # the arm's reaction on the segment
+        add_segment_forces(f, seg, j, h0, h1, h2, h3)
+        add_segment_forces(fc, seg, j, h0, h1, h2, h3)
