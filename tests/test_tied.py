@@ -479,3 +479,17 @@ def test_constrained_offset_tie_keeps_its_gap_and_carries_the_moment(tmp_path):
         (m[:, None] * np.cross(s.x.numpy(), s.v.numpy())).sum(axis=0) + (inr[:, None] * s.omega.numpy()).sum(axis=0)))
     rec = np.array(rec)
     assert np.abs(rec - rec[0]).max() < 1e-6 * np.linalg.norm(rec[0]), np.abs(rec - rec[0]).max(axis=0)
+
+
+def test_nodal_load_on_a_constraint_tied_slave_is_refused():
+    """A constraint-tied slave has no mass of its own and is not integrated, so a *LOAD_NODE on it
+    would be lost: refused, naming the keyword and the node (the _OFFSET form keeps it)."""
+    b, na, nb, gb, slaves = _tied_bars(load=False)
+    b.add_curve(9, [0.0, 1e6], [1.0, 1.0])
+    b.add_nodal_load([int(slaves[0])], 1, 9, 1.0)
+    with pytest.raises(wc.InputError, match=rf"\*LOAD_NODE: node {int(slaves[0])} is a tied slave node"):
+        b.finalize("cpu")
+    b, na, nb, gb, slaves = _offset_bars(load=False)
+    b.add_curve(9, [0.0, 1e6], [1.0, 1.0])
+    b.add_nodal_load([int(slaves[0])], 1, 9, 1.0)
+    assert b.finalize("cpu").tpen_count == 16

@@ -1562,6 +1562,10 @@ class ModelBuilder:
             if len(both):
                 raise InputError(f"*CONTACT_TIED_..._TO_SURFACE: slave node {int(node_ids[both[0]])} is also a node of a spring, "
                                  "joint or spotweld: tie another node, or attach those to the master side")
+            loaded = ties[0][load_index[ties[0]] >= 0]  # node_update integrates no massless node: the load would be lost
+            if len(loaded):
+                raise InputError(f"*LOAD_NODE: node {int(node_ids[loaded[0]])} is a tied slave node (constraint form, no mass of "
+                                 "its own) and would lose its load: load a node of its master segment, or tie it by the _OFFSET form")
         arr = lambda a, dt: wp.array(a, dtype=dt, device=d)  # noqa: E731
         contacts = self._contact_interfaces(d, node_ids, xyz, node_index, part_ids, part_index, hex_nodes, hex_part,
                                             vol.numpy() if nh else np.zeros(0), sh_nodes, sh_part, sh_t, bm_nodes, bm_part)
