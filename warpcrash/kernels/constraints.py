@@ -153,16 +153,22 @@ def add_segment_forces(f: wp.array(dtype=wp.vec3), seg: wp.array2d(dtype=int), j
 
 
 @wp.func
+def segment_diagonals(q1: wp.vec3, q2: wp.vec3, q3: wp.vec3):
+    # a segment's diagonals a = q2 - q0, b = q3 - q1 (q0 = 0), its normal e3 = n / |n|, n = a x b
+    a = q2
+    b = q3 - q1
+    n = wp.cross(a, b)
+    ln = wp.length(n)
+    return a, b, n / ln, ln
+
+
+@wp.func
 def normal_offset_forces(q1: wp.vec3, q2: wp.vec3, q3: wp.vec3, dn: float, F: wp.vec3):
     # the nodal forces (d o / d x_k)^T F of an offset o = dn e3 along the segment's normal, e3 =
     # n / |n|, n = a x b (a = q2 - q0, b = q3 - q1; q0 = 0): with u = dn (I - e3 e3^T) F / |n|,
     # d(o . F) = da . (b x u) + db . (u x a), so q2 takes b x u, q0 its opposite, q3 u x a, q1 its
     # opposite (the transpose of the offset's kinematics: the constraint stays conservative)
-    a = q2
-    b = q3 - q1
-    n = wp.cross(a, b)
-    ln = wp.length(n)
-    e3 = n / ln
+    a, b, e3, ln = segment_diagonals(q1, q2, q3)
     u = (dn / ln) * (F - wp.dot(F, e3) * e3)
     ga = wp.cross(b, u)
     gb = wp.cross(u, a)
@@ -268,11 +274,7 @@ def tied_slave_motion(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w:
     if d[0] != 0.0 or d[1] != 0.0 or d[2] != 0.0:
         o, q1, q2, q3 = segment_offset(x, seg, j, d)
         dx = dx + wp.vec3d(o)
-        a_ = q2
-        b_ = q3 - q1
-        n = wp.cross(a_, b_)
-        ln = wp.length(n)
-        e3 = n / ln
+        a_, b_, e3, ln = segment_diagonals(q1, q2, q3)
         ndot = wp.cross(wp.vec3(v[seg[j, 2]] - v[n0]), b_) + wp.cross(a_, wp.vec3(v[seg[j, 3]] - v[seg[j, 1]]))
         vs = vs + wp.vec3d((d[2] / ln) * (ndot - wp.dot(ndot, e3) * e3))
     x[s] = x0 + dx
