@@ -24,6 +24,8 @@
 #           (a contact that makes energy names its nodes)
 #   heading truck_heading.py: the fine linear track's body yaw and steering angles, 0.7 s
 #           (+ $HEADING_ARGS, e.g. "--param CRGYPOS=38")
+#   moments steering_moments.py: the road's moments about the front kingpins, fine mesh, 100-300 ms
+#           (+ $HEADING_ARGS)
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=18), results in $OUT/lt
 #   idle    the fine-mesh idle run, results in $OUT/idle
 # Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).
@@ -64,6 +66,7 @@ for st in "$@"; do
             python3 benchmarks/truck_diverge.py --compare "$OUT/diverge_cuda_nograph.npz" "$f"; done; rm -f "$OUT"/diverge_*.npz ;;
     cmap)   timeout ${T_cmap:-200} python3 benchmarks/contact_work_map.py --scenario idle --times 10,30 --out "$OUT" ;;
     heading) timeout ${T_heading:-300} python3 benchmarks/truck_heading.py ${HEADING_ARGS:-} ;;
+    moments) timeout ${T_moments:-300} python3 benchmarks/steering_moments.py --self-contact ${HEADING_ARGS:-} ;;
     lt|idle) sc=$st; [ $st = lt ] && sc=linear_track
             T=T_$st; WARPCRASH_TRUCK_H=18 timeout ${!T:-540} python3 -m warpcrash.cli run scenarios/$sc.py \
               --device cuda --out "$OUT/$st" && python3 -m warpcrash.vehicles.checks $sc "$OUT/$st" --h 18 ;;
