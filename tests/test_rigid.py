@@ -455,6 +455,40 @@ def test_prescribed_rigid_motion_drives_a_body(tmp_path, device):
         assert np.all(np.abs(g[2:, names.index("energy_ratio")] - 1.0) < 1e-3)
 
 
+def test_prescribed_rigid_displacement_moves_a_body_through_its_points(tmp_path):
+    """*BOUNDARY_PRESCRIBED_MOTION_RIGID with VAD = 2: the rigid block's centre follows a
+    piecewise-linear displacement curve in x (0, +5 mm at 1 ms, held to 2 ms, -3 mm at 3 ms, held)
+    and its rotation about z one to 0.2 rad at 2 ms: at every sampled time the centre is at the
+    curve's value within one step's travel (max |slope| x dt = 8 mm/ms x 0.002 ms), and so is the
+    turn (0.1 rad/ms x dt); afterwards it stands still (velocity exactly 0). Through a deck (VAD 2
+    written and read back)."""
+    from warpcrash.io.keyword import read, write
+
+    b = wc.ModelBuilder()
+    rigid_box(b, 1, 1, (1, 1, 1), (10.0, 10.0, 10.0), (-5.0, -5.0, -5.0))
+    tx, dx = [0.0, 1.0, 2.0, 3.0], [0.0, 5.0, 5.0, -3.0]
+    tr, rz = [0.0, 2.0], [0.0, 0.2]
+    b.add_curve(1, tx, dx)
+    b.add_curve(2, tr, rz)
+    b.add_prescribed_rigid_velocity(1, 1, 1, vad=2)
+    b.add_prescribed_rigid_velocity(1, 7, 2, vad=2)
+    b.controls.dt_max = 0.002
+    write(b, str(tmp_path / "d.k"))
+    assert "*BOUNDARY_PRESCRIBED_MOTION_RIGID" in open(tmp_path / "d.k").read()
+    for m in (b.finalize("cpu"), read(str(tmp_path / "d.k")).finalize("cpu")):
+        rec = []
+
+        def sample(s, t):
+            q = s.rb_quat.numpy()[0]  # (x, y, z, w)
+            rec.append((t, s.rb_com.numpy()[0, 0], 2.0 * np.arctan2(q[2], q[3]), s.rb_vel.numpy()[0, 0]))
+
+        run_sampled(m, 3.5, every=25, sample=sample)
+        t, x, a, v = (np.array(c) for c in zip(*rec))
+        assert np.max(np.abs(x - np.interp(t, tx, dx))) < 8.0 * 0.002 + 1e-6
+        assert np.max(np.abs(a - np.interp(t, tr, rz))) < 0.1 * 0.002 + 1e-6
+        assert np.all(v[t > 3.01] == 0.0) and abs(x[-1] + 3.0) < 0.02
+
+
 def test_part_inertia_replaces_the_elements_mass_centre_and_inertia(tmp_path):
     """*PART_INERTIA (through a deck): the rigid box of the tests above (0.0628 kg, centred on the
     origin) given TM = 0.2 kg, a centre (5, 2, -1) mm off its own and principal inertias (100, 200,

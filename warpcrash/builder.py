@@ -85,6 +85,31 @@ class PrescribedVelocity:
 CONTACT_SIZE_CLASSES = 4  # segment size classes of a contact interface (ratio 2 in diagonal)
 
 
+
+def slope_curve(x, y):
+    """The velocity curve of a displacement curve (x, y): its slope, constant on each interval
+    (two points per interval, the second 1e-6 of it before the next point, so the abscissae
+    increase strictly), 0 before the first point and after the last (the displacement holds; flat
+    segments there, since curves extrapolate their end segments)."""
+    x, y = np.asarray(x, np.float64), np.asarray(y, np.float64)
+    if len(x) < 2:
+        return np.array([0.0]), np.array([0.0])
+    dx = np.diff(x)
+    v = np.divide(np.diff(y), dx, out=np.zeros(len(dx)), where=dx > 0.0)
+    keep = dx > 0.0
+    xs, vs = [], []
+    for a, b, s in zip(x[:-1][keep], x[1:][keep], v[keep]):
+        eps = 1e-6 * (b - a)
+        xs += [a + eps if xs else a, b - eps]
+        vs += [s, s]
+    span = x[-1] - x[0]
+    xs += [x[-1] + 1e-6 * span, x[-1] + 1e6 * span]  # a flat end: curves extrapolate their last segment
+    vs += [0.0, 0.0]
+    if x[0] > 0.0:
+        xs[:0] = [x[0] - 1e6 * span, x[0] - 1e-6 * span]
+        vs[:0] = [0.0, 0.0]
+    return np.asarray(xs), np.asarray(vs)
+
 class ModelBuilder:
     """Collects nodes, elements, parts, materials, sets, loads and controls (host, numpy)."""
 
@@ -139,7 +164,7 @@ class ModelBuilder:
         # parameters written to Parameters.k (documentation: the mesh is already expanded)
         self.part_file: dict[int, str] = {}
         self.deck_parameters: dict[str, float] = {}
-        self.rigid_motion: list[tuple[int, int, int, float]] = []  # prescribed rigid-body velocities
+        self.rigid_motion: list[tuple[int, int, int, float, int]] = []  # prescribed rigid-body motions (pid, dof, lcid, scale, vad)
         self.rigid_loads: list[tuple[int, int, int, float]] = []  # *LOAD_RIGID_BODY (pid, dof, lcid, scale)
         self.nodal_rigid_bodies: list[tuple[int, np.ndarray]] = []  # *CONSTRAINED_NODAL_RIGID_BODY
         self.extra_nodes: list[tuple[int, np.ndarray]] = []  # *CONSTRAINED_EXTRA_NODES (part, nodes)
@@ -682,13 +707,18 @@ class ModelBuilder:
             raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION: VAD {vad} not supported (0 velocity, 1 acceleration, 2 displacement)")
         self._pv.append(PrescribedVelocity(self._nodes_of(nodes, "*BOUNDARY_PRESCRIBED_MOTION"), dof, lcid, scale, int(vad)))
 
-    def add_prescribed_rigid_velocity(self, pid: int, dof: int, lcid: int, scale: float = 1.0) -> None:
-        """*BOUNDARY_PRESCRIBED_MOTION_RIGID with VAD = 0: the rigid body of part ``pid`` gets the
-        velocity scale * curve(t) in DOF 1/2/3 (translation x/y/z of its centre) or 5/6/7 (rotation
-        about global x/y/z)."""
+    def add_prescribed_rigid_velocity(self, pid: int, dof: int, lcid: int, scale: float = 1.0, vad: int = 0) -> None:
+        """*BOUNDARY_PRESCRIBED_MOTION_RIGID: the rigid body of part ``pid`` gets the velocity
+        scale * curve(t) (VAD 0) in DOF 1/2/3 (translation x/y/z of its centre) or 5/6/7 (rotation
+        about global x/y/z); VAD 2: the curve is the displacement (or rotation) from the start,
+        and the body moves at its slope, constant between the curve's points (so it passes every
+        point's displacement, within one step's travel at a slope change; a nonzero value at
+        t = 0 is not a jump: the motion starts from there)."""
         if dof not in (1, 2, 3, 5, 6, 7):
             raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID part {pid}: DOF {dof} not supported (1-3, 5-7)")
-        self.rigid_motion.append((int(pid), int(dof), lcid, float(scale)))
+        if vad not in (0, 2):
+            raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID part {pid}: VAD {vad} not supported (0 velocity, 2 displacement)")
+        self.rigid_motion.append((int(pid), int(dof), lcid, float(scale), int(vad)))
 
     def add_rigid_body_load(self, pid: int, dof: int, lcid: int, scale: float = 1.0) -> None:
         """*LOAD_RIGID_BODY: on the rigid body of part ``pid``, at its centre, the force scale x
@@ -963,12 +993,21 @@ class ModelBuilder:
                 raise InputError(f"{what}: references node {int(ids[bad].reshape(-1)[0])} which is not defined")
             return idx
 
-        # curves
-        curve_ids = np.array(sorted(self.curves), dtype=np.int64)
+        # curves (and the velocity curves of the displacement-prescribed rigid bodies, VAD 2)
+        curves, rigid_motion = dict(self.curves), []
+        next_id = max(list(self.curves) + list(self.tables) + [0]) + 1
+        for pid, dof, lcid, scale, vad in self.rigid_motion:
+            if vad == 2:
+                if int(lcid) not in self.curves:
+                    raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID part {pid}: curve {lcid} is not defined (*DEFINE_CURVE)")
+                curves[next_id] = slope_curve(*self.curves[int(lcid)])
+                lcid, next_id = next_id, next_id + 1
+            rigid_motion.append((pid, dof, lcid, scale))
+        curve_ids = np.array(sorted(curves), dtype=np.int64)
         curve_index = {int(c): i for i, c in enumerate(curve_ids)}
         starts, cnts, cxs, cys, pos = [], [], [], [], 0
         for c in curve_ids:
-            x, y = self.curves[int(c)]
+            x, y = curves[int(c)]
             starts.append(pos)
             cnts.append(len(x))
             cxs.append(x)
@@ -1468,7 +1507,7 @@ class ModelBuilder:
 
         rbs = rigid_mod.build(self, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_part, sh_nodes,
                               sh_part, sh_t, bm_nodes, bm_part, part_area, node_index,
-                              lambda lc: curve_idx(lc, "*BOUNDARY_PRESCRIBED_MOTION_RIGID"))
+                              lambda lc: curve_idx(lc, "*BOUNDARY_PRESCRIBED_MOTION_RIGID"), rigid_motion)
         # zero-mass check: a free node that carries an element or load needs mass
         used = np.zeros(nn, bool)
         if slots_node:

@@ -67,7 +67,7 @@ def _accumulate(m, c, I, w, pts):
 
 
 def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_part, sh_nodes, sh_part, sh_t,
-          bm_nodes, bm_part, part_area, node_index, curve_index=None) -> RigidBodies | None:
+          bm_nodes, bm_part, part_area, node_index, curve_index=None, motions=None) -> RigidBodies | None:
     """Bodies of builder ``b`` (ModelBuilder) from its finalized element tables; None if none."""
     nn = len(node_ids)
     rigid_parts = [int(p) for p in part_ids if b.materials[b.parts[int(p)].mid].law == 20]
@@ -230,7 +230,7 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
     # prescribed velocities (*BOUNDARY_PRESCRIBED_MOTION_RIGID)
     pm_curve = np.full((nbody, 6), -1, np.int64)
     pm_scale = np.zeros((nbody, 6))
-    for pid, dof, lcid, scale in b.rigid_motion:
+    for pid, dof, lcid, scale in (motions if motions is not None else [m[:4] for m in b.rigid_motion]):
         if pid not in body_of_part:
             raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID: part {pid} is not a *MAT_RIGID part")
         k = dof - 1 if dof <= 3 else dof - 2

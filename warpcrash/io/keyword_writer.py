@@ -249,8 +249,8 @@ def _deck_lines(model) -> list[str]:
     if b.rigid_merges:
         out.append("*CONSTRAINED_RIGID_BODIES\n")
         out += [_row(pm, ps) for pm, ps in b.rigid_merges]
-    for pid, dof, lcid, scale in b.rigid_motion:
-        out += ["*BOUNDARY_PRESCRIBED_MOTION_RIGID\n", _row(pid, dof, 0, lcid, scale)]
+    for pid, dof, lcid, scale, vad in b.rigid_motion:
+        out += ["*BOUNDARY_PRESCRIBED_MOTION_RIGID\n", _row(pid, dof, vad, lcid, scale)]
     for pid, dof, lcid, scale in b.rigid_loads:
         out += ["*LOAD_RIGID_BODY\n", _row(pid, dof, lcid, scale)]
     for pid, nodes in b.nodal_rigid_bodies:
