@@ -489,6 +489,39 @@ def test_prescribed_rigid_displacement_moves_a_body_through_its_points(tmp_path)
         assert np.all(v[t > 3.01] == 0.0) and abs(x[-1] + 3.0) < 0.02
 
 
+def test_part_inertia_of_one_part_in_a_merged_body(tmp_path):
+    """*PART_INERTIA on one part of a merged body (*CONSTRAINED_RIGID_BODIES): the card gives that
+    part's share, the other part its elements'. Box A (20 x 10 x 10 mm at the origin) carries a
+    card (TM 0.5 kg, centre (3, 1, 0), principal inertias 40, 60, 80 kg mm^2); box B (10 mm cube,
+    steel, centred at (30, 0, 0)) its own mass rho V and inertia m a^2 / 6. The body's mass,
+    centre and tensor about its centre are those of the two by the parallel-axis theorem (1e-9
+    relative). Through a deck."""
+    from warpcrash.io.keyword import read, write
+
+    b = wc.ModelBuilder()
+    rigid_box(b, 1, 1, (2, 1, 1), (20.0, 10.0, 10.0), (-10.0, -5.0, -5.0))
+    rigid_box(b, 2, 2, (1, 1, 1), (10.0, 10.0, 10.0), (25.0, -5.0, -5.0), first_node=100, first_elem=100)
+    b.merge_rigid_bodies(1, 2)
+    b.controls.dt_max = 0.01
+    cA, TM, IA = np.array([3.0, 1.0, 0.0]), 0.5, np.diag([40.0, 60.0, 80.0])
+    b.set_part_inertia(1, TM, cA, (40.0, 0.0, 0.0, 60.0, 0.0, 80.0))
+    mB, cB = 7.85e-6 * 1000.0, np.array([30.0, 0.0, 0.0])
+    IB = np.eye(3) * mB * 100.0 / 6.0
+
+    def shifted(I, m, d):  # parallel-axis theorem
+        return I + m * (d @ d * np.eye(3) - np.outer(d, d))
+
+    M = TM + mB
+    c = (TM * cA + mB * cB) / M
+    I = shifted(IA, TM, cA - c) + shifted(IB, mB, cB - c)
+    write(b, str(tmp_path / "m.k"))
+    for m in (b.finalize("cpu"), read(str(tmp_path / "m.k")).finalize("cpu")):
+        r = m.rigid
+        assert r.count == 1
+        assert abs(r.mass[0] / M - 1.0) < 1e-9 and np.abs(r.com[0] - c).max() < 1e-9 * 30.0
+        assert np.abs(r.inertia[0] - I).max() < 1e-9 * np.abs(I).max(), (r.inertia[0], I)
+
+
 def test_part_inertia_replaces_the_elements_mass_centre_and_inertia(tmp_path):
     """*PART_INERTIA (through a deck): the rigid box of the tests above (0.0628 kg, centred on the
     origin) given TM = 0.2 kg, a centre (5, 2, -1) mm off its own and principal inertias (100, 200,

@@ -105,6 +105,9 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
     c1 = np.zeros((nbody, 3))
     S = np.zeros((nbody, 3, 3))  # sum m r r^T
     Ipar = np.zeros((nbody, 3, 3))  # extra inertia about each element's own points (shell thickness)
+    # the same per part (summed into the bodies after, a *PART_INERTIA card replacing its part's)
+    npart = len(part_ids)
+    mp, c1p, Sp, Ipp = np.zeros(npart), np.zeros((npart, 3)), np.zeros((npart, 3, 3)), np.zeros((npart, 3, 3))
 
     def claim(nodes, bi, what):
         prev = node_body[nodes]
@@ -145,11 +148,11 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
 
     # hexahedra: 2x2x2 Gauss points of the trilinear map
     for e in np.nonzero(pidx_body[hex_part] >= 0)[0] if len(hex_nodes) else []:
-        bi = pidx_body[hex_part[e]]
+        bi, pi = pidx_body[hex_part[e]], hex_part[e]
         claim(hex_nodes[e], bi, f"*MAT_RIGID part {int(part_ids[hex_part[e]])}")
         pw = _hex_points(xyz[hex_nodes[e]], rho_of(hex_part[e]))
         w = np.array([q for _, q in pw])
-        m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], w, np.array([p for p, _ in pw]))
+        mp[pi], c1p[pi], Sp[pi] = _accumulate(mp[pi], c1p[pi], Sp[pi], w, np.array([p for p, _ in pw]))
         rigid_elem_mass[hex_nodes[e]] += w.sum() / 8.0 / rho_scale.get(int(hex_part[e]), 1.0)
     # shells: 2x2 points of the bilinear surface, thickness term
     # (all shells of a rigid part at once)
@@ -161,10 +164,10 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
         claim(np.unique(conn), bi, f"*MAT_RIGID part {int(part_ids[pi])}")
         t = sh_t[es]
         pts, w, nrm = rs_pts[sel], rs_w1[sel] * rho_of(pi), rs_nrm[sel]
-        m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], w.reshape(-1), pts.reshape(-1, 3))
+        mp[pi], c1p[pi], Sp[pi] = _accumulate(mp[pi], c1p[pi], Sp[pi], w.reshape(-1), pts.reshape(-1, 3))
         wt = (w * (t * t / 12.0)[:, None]).reshape(-1)
         nn_ = nrm.reshape(-1, 3)
-        Ipar[bi] += wt.sum() * np.eye(3) - np.einsum("k,ki,kj->ij", wt, nn_, nn_)
+        Ipp[pi] += wt.sum() * np.eye(3) - np.einsum("k,ki,kj->ij", wt, nn_, nn_)
         # the element's mass over its distinct nodes (a triangle's repeated node counts once)
         first = np.ones(conn.shape, bool)
         for k in range(1, 4):
@@ -173,13 +176,30 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
         np.add.at(rigid_elem_mass, conn[first], np.broadcast_to(share[:, None], conn.shape)[first])
     # beams: 2 points along the axis
     for e in np.nonzero(pidx_body[bm_part] >= 0)[0] if len(bm_nodes) else []:
-        bi = pidx_body[bm_part[e]]
+        bi, pi = pidx_body[bm_part[e]], bm_part[e]
         P = xyz[bm_nodes[e]]
         claim(bm_nodes[e], bi, f"*MAT_RIGID part {int(part_ids[bm_part[e]])}")
         mass = rho_of(bm_part[e]) * part_area[bm_part[e]] * np.linalg.norm(P[1] - P[0])
         pts = np.array([P[0] * (1 - s) + P[1] * s for s in (0.5 + 0.5 * G2)])
-        m[bi], c1[bi], S[bi] = _accumulate(m[bi], c1[bi], S[bi], np.full(2, mass / 2.0), pts)
+        mp[pi], c1p[pi], Sp[pi] = _accumulate(mp[pi], c1p[pi], Sp[pi], np.full(2, mass / 2.0), pts)
         rigid_elem_mass[bm_nodes[e]] += mass / 2.0 / rho_scale.get(int(bm_part[e]), 1.0)
+    # the parts into their bodies; a *PART_INERTIA card's mass TM, centre and inertia tensor (about
+    # the centre) replace its part's elements' (second moment S = (tr I / 2) E - I + TM c c^T), so
+    # in a merged body (*CONSTRAINED_RIGID_BODIES) the card is that part's share
+    for pid, pi_ in b.part_inertia.items():
+        if pid not in body_of_part:
+            raise InputError(f"*PART_INERTIA {pid}: part {pid} is not a *MAT_RIGID part")
+        pi = part_index[pid]
+        c = xyz[node_index([pi_["node"]], f"*PART_INERTIA {pid} NODEID")[0]] if pi_["node"] else np.asarray(pi_["center"], float)
+        I = np.asarray(pi_["inertia"], float)
+        mp[pi], c1p[pi] = pi_["mass"], pi_["mass"] * c
+        Sp[pi], Ipp[pi] = 0.5 * np.trace(I) * np.eye(3) - I + pi_["mass"] * np.outer(c, c), 0.0
+    for pi in np.nonzero(pidx_body >= 0)[0]:
+        bi = pidx_body[pi]
+        m[bi] += mp[pi]
+        c1[bi] += c1p[pi]
+        S[bi] += Sp[pi]
+        Ipar[bi] += Ipp[pi]
     # extra nodes and nodal rigid bodies
     for pid, nodes in b.extra_nodes:
         if pid not in body_of_part:
@@ -209,19 +229,11 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
         if ev.min() <= 1e-12 * max(ev.max(), 1e-300):
             # collinear nodes (e.g. a two-node body): a tiny isotropic part keeps I invertible
             inertia[bi] += np.eye(3) * max(ev.max(), m[bi]) * 1e-6
-    # *PART_INERTIA: the card's mass, centre and inertia replace the elements'
+    # *PART_INERTIA initial velocities (VTX.., VRX..) set their body's
     over = {}
     for pid, pi_ in b.part_inertia.items():
-        if pid not in body_of_part:
-            raise InputError(f"*PART_INERTIA {pid}: part {pid} is not a *MAT_RIGID part")
-        bi = body_of_part[pid]
-        if sum(1 for p in rigid_parts if body_of_part[p] == bi) > 1:
-            raise InputError(f"*PART_INERTIA {pid}: its rigid body '{labels[bi]}' merges several parts (not supported yet)")
-        m[bi] = pi_["mass"]
-        com[bi] = xyz[node_index([pi_["node"]], f"*PART_INERTIA {pid} NODEID")[0]] if pi_["node"] else pi_["center"]
-        inertia[bi] = pi_["inertia"]
         if any(pi_["velocity"]) or any(pi_["omega"]):
-            over[bi] = (np.asarray(pi_["velocity"]), np.asarray(pi_["omega"]))
+            over[body_of_part[pid]] = (np.asarray(pi_["velocity"]), np.asarray(pi_["omega"]))
     # constraints from the master part's *MAT_RIGID CMO / CON1 / CON2
     con = np.zeros(nbody, np.int64)
     for r in roots:
