@@ -85,6 +85,12 @@ class PrescribedVelocity:
 CONTACT_SIZE_CLASSES = 4  # segment size classes of a contact interface (ratio 2 in diagonal)
 
 
+def part_element_nodes(pidx, *tables) -> np.ndarray:
+    """The node indices of the elements of part indices ``pidx``; tables: (connectivity, part
+    index per element) pairs (shells, solids, beams)."""
+    rows = [np.asarray(conn)[np.isin(part, pidx)].reshape(-1) for conn, part in tables if len(conn)]
+    return np.unique(np.concatenate(rows + [np.zeros(0, np.int64)])).astype(np.int64)
+
 
 def slope_curve(x, y):
     """The velocity curve of a displacement curve (x, y): its slope, constant on each interval
@@ -109,6 +115,7 @@ def slope_curve(x, y):
         xs[:0] = [x[0] - 1e6 * span, x[0] - 1e-6 * span]
         vs[:0] = [0.0, 0.0]
     return np.asarray(xs), np.asarray(vs)
+
 
 class ModelBuilder:
     """Collects nodes, elements, parts, materials, sets, loads and controls (host, numpy)."""
@@ -1576,10 +1583,8 @@ class ModelBuilder:
                 for p in pids:
                     if p not in part_index:
                         raise InputError(f"{key}: slave part {p} is not defined")
-                pi = [part_index[p] for p in pids]
-                rows = [np.asarray(c)[np.isin(pp, pi)].reshape(-1) for c, pp in ((sh_nodes, sh_part), (hex_nodes, hex_part),
-                                                                                 (bm_nodes, bm_part)) if len(c)]
-                return np.unique(np.concatenate(rows + [np.zeros(0, np.int64)])).astype(np.int64)
+                return part_element_nodes([part_index[p] for p in pids], (sh_nodes, sh_part), (hex_nodes, hex_part),
+                                          (bm_nodes, bm_part))
 
             ties, notes = constraints_mod.build_ties(self, node_ids, xyz, v0, node_mass_dyn, inertia, bc_mask, pm_index, rbs,
                                                      node_index, part_index, surface, sh_nodes, sh_t, all_faces, part_nodes)
@@ -1792,13 +1797,9 @@ class ModelBuilder:
             edges = np.where(edges > 0.0, edges, np.inf)  # a triangle's collapsed edge n3 = n4
             sh_t_single = np.minimum(sh_t, 0.4 * edges.min(axis=1))
 
-        def node_half(t):
-            half = np.zeros(nn)
-            if len(sh_nodes):
-                np.maximum.at(half, sh_nodes.reshape(-1), np.repeat(0.5 * t, 4))
-            return half
+        from .constraints import shell_node_half
 
-        shell_half, shell_half_single = node_half(sh_t), node_half(sh_t_single)
+        shell_half, shell_half_single = shell_node_half(nn, sh_nodes, sh_t), shell_node_half(nn, sh_nodes, sh_t_single)
         half_size = np.array([0.5 * max(self.sections[self.parts[int(p)].secid].get("dims", (0.0,))[:2])
                               if self.sections[self.parts[int(p)].secid]["kind"] == "beam" else 0.0 for p in part_ids])
 
@@ -1842,11 +1843,7 @@ class ModelBuilder:
         node_k = np.divide(node_k_sum, node_k_cnt, out=np.zeros(nn), where=node_k_cnt > 0)
 
         def part_nodes(pi):  # the nodes of the elements of parts pi (shells, solids, beams)
-            out_n = [np.zeros(0, np.int64)]
-            for conn, part in ((sh_nodes, sh_part), (hex_nodes, hex_part), (bm_nodes, bm_part)):
-                if len(conn):
-                    out_n.append(np.asarray(conn)[np.isin(part, pi)].reshape(-1))
-            return np.unique(np.concatenate(out_n))
+            return part_element_nodes(pi, (sh_nodes, sh_part), (hex_nodes, hex_part), (bm_nodes, bm_part))
 
         for c in self.contacts:
             cid = c["cid"]

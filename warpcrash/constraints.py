@@ -149,7 +149,7 @@ def _project_on_quads(p, P, iters: int = 12):
     return xi, eta, np.linalg.norm(np.einsum("na,nak->nk", N, P) - p, axis=1), N
 
 
-def _shell_node_half(nn, sh_nodes, sh_t):
+def shell_node_half(nn, sh_nodes, sh_t):
     """Half the thickness of each node's thickest shell (0 off shells)."""
     half = np.zeros(nn)
     if len(sh_nodes):
@@ -235,7 +235,7 @@ def build_offset_ties(b, node_ids, xyz, node_mass, inertia, bc_mask, node_index,
     (n, 4), offsets (n, 3), spring scale 0.1 SFS (n,), m* (n,), tie ids, moment flags (n,),
     I* (n,)) or None, and warnings."""
     nn = len(xyz)
-    node_half = _shell_node_half(nn, sh_nodes, sh_t)
+    node_half = shell_node_half(nn, sh_nodes, sh_t)
     me = node_effective_mass(node_mass, bc_mask, xyz, rbs)
     notes, out = [], []
     for t, ids, seg, w in _tie_search(b, [t for t in b.ties if t.get("offset")], node_ids, xyz, node_half, node_index,
@@ -284,7 +284,7 @@ def build_ties(b, node_ids, xyz, v0, node_mass, inertia, bc_mask, pm_index, rbs,
     (slave indices, segment nodes (n, 4), weights (n, 4), rotation flags, tie ids) and warnings
     for untied slave nodes. part_nodes(pids, key): the node indices of parts (SSTYP 2 / 3)."""
     nn = len(xyz)
-    node_half = _shell_node_half(nn, sh_nodes, sh_t)
+    node_half = shell_node_half(nn, sh_nodes, sh_t)
     slaves, segs, weights, tids, rots, offs, notes = [], [], [], [], [], [], []
     for t, ids, seg, w in _tie_search(b, [t for t in b.ties if not t.get("offset")], node_ids, xyz, node_half, node_index,
                                       part_index, surface, sh_nodes, sh_t, all_faces, part_nodes, notes):
