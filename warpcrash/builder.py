@@ -942,10 +942,13 @@ class ModelBuilder:
         ``constrained_offset`` (_CONSTRAINED_OFFSET): the constraint form, but the slave node is not
         moved: it keeps its offset from its closest point in the segment's corotational axes (x_s =
         sum N_k x_k + R d0), and the segment takes the moment of its force's offset too."""
+        from .constraints import tie_keyword
+
         edge = shell_edge or rotations or moments
-        form = "_BEAM_OFFSET" if moments else ("_OFFSET" if offset else ("_CONSTRAINED_OFFSET" if constrained_offset else ""))
-        key = f"*CONTACT_TIED_{'SHELL_EDGE' if edge else 'NODES'}_TO_SURFACE{form} {cid}"
         offset = offset or moments
+        tie = dict(cid=cid, rotations=bool(rotations), offset=bool(offset), shell_edge=bool(edge), moments=bool(moments),
+                   constrained_offset=bool(constrained_offset))
+        key = f"*{tie_keyword(tie)} {cid}"
         if tolerance < 0.0:
             raise InputError(f"{key}: tolerance {tolerance} must be >= 0")
         if offset and rotations:
@@ -963,10 +966,8 @@ class ModelBuilder:
             sl = self._nodes_of(slave_nodes, key)
             if sl is None or not len(sl):
                 raise InputError(f"{key}: needs slave nodes")
-        self.ties.append(dict(cid=cid, slave=sl, master=None if not master_parts else [int(p) for p in master_parts],
-                              master_segs=msegs, tolerance=float(tolerance), rotations=bool(rotations), offset=bool(offset),
-                              sfs=float(sfs), shell_edge=bool(edge), moments=bool(moments),
-                              constrained_offset=bool(constrained_offset)))
+        self.ties.append(dict(tie, slave=sl, master=None if not master_parts else [int(p) for p in master_parts],
+                              master_segs=msegs, tolerance=float(tolerance), sfs=float(sfs)))
         return cid
 
     def add_history_nodes(self, nids) -> None:

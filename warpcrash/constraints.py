@@ -157,11 +157,21 @@ def shell_node_half(nn, sh_nodes, sh_t):
     return half
 
 
-def _tie_key(t) -> str:
+def tie_keyword(t) -> str:
+    """The LS-DYNA keyword of a builder tie (``ModelBuilder.ties`` entry), without the '*' and _ID."""
     form = "_BEAM_OFFSET" if t.get("moments") else ("_OFFSET" if t.get("offset") else
                                                     ("_CONSTRAINED_OFFSET" if t.get("constrained_offset") else ""))
-    return (f"*CONTACT_TIED_{'SHELL_EDGE' if t.get('rotations') or t.get('shell_edge') else 'NODES'}_TO_SURFACE"
-            f"{form} {t['cid']}")
+    return f"CONTACT_TIED_{'SHELL_EDGE' if t.get('rotations') or t.get('shell_edge') else 'NODES'}_TO_SURFACE{form}"
+
+
+def _tie_key(t) -> str:
+    return f"*{tie_keyword(t)} {t['cid']}"
+
+
+def _segment_offsets(xyz, ids, seg, w):
+    """Each node's offset from its segment point, d0 = R0^T (x_s - sum N_k x_k), in the segment's
+    corotational axes R0 (segment_frame_np)."""
+    return np.einsum("nij,nj->ni", segment_frame_np(xyz[seg]), xyz[ids] - np.einsum("na,nak->nk", w, xyz[seg]))
 
 
 def _tie_search(b, ties, node_ids, xyz, node_half, node_index, part_index, surface, sh_nodes, sh_t, all_faces, part_nodes,
@@ -211,7 +221,7 @@ def _tie_search(b, ties, node_ids, xyz, node_half, node_index, part_index, surfa
 
 def segment_frame_np(P):
     """Rows e1, e2, e3 of each segment's frame (n, 3, 3) from its nodes P (n, 4, 3), as
-    kernels.constraints.segment_frame: e3 along the diagonals' cross product, e1 along side 1-2."""
+    kernels.common.corotational_axes: e3 along the diagonals' cross product, e1 along side 1-2."""
     e3 = np.cross(P[:, 2] - P[:, 0], P[:, 3] - P[:, 1])
     e3 /= np.linalg.norm(e3, axis=1)[:, None]
     r = P[:, 1] - P[:, 0]
@@ -247,8 +257,7 @@ def build_offset_ties(b, node_ids, xyz, node_mass, inertia, bc_mask, node_index,
         meff = pair_mass(me[ids], m_point)
         keep = meff < INF  # both sides held: nothing to tie
         ids, seg, w, meff = ids[keep], seg[keep], w[keep], meff[keep]
-        R0 = segment_frame_np(xyz[seg])
-        d0 = np.einsum("nij,nj->ni", R0, xyz[ids] - np.einsum("na,nak->nk", w, xyz[seg]))
+        d0 = _segment_offsets(xyz, ids, seg, w)
         ieff = np.zeros(len(ids))
         if t.get("moments"):
             inr = np.asarray(inertia) if inertia is not None and len(inertia) == nn else np.zeros(nn)
@@ -280,9 +289,11 @@ def build_ties(b, node_ids, xyz, v0, node_mass, inertia, bc_mask, pm_index, rbs,
     point, moves there (xyz, v0 updated in place), and its translational mass moves to the
     segment's nodes (m_k += N_k m_s; node_mass updated in place, m_s = 0: node_update then
     leaves it to kernels.constraints.tied_slave_motion; its rotation stays its own, or for a
-    shell edge tie goes with the segment's too: inertia updated in place the same way). Returns
-    (slave indices, segment nodes (n, 4), weights (n, 4), rotation flags, tie ids) and warnings
-    for untied slave nodes. part_nodes(pids, key): the node indices of parts (SSTYP 2 / 3)."""
+    shell edge tie goes with the segment's too: inertia updated in place the same way);
+    _CONSTRAINED_OFFSET slaves stay where they are and keep their offset instead. Returns (slave
+    indices, segment nodes (n, 4), weights (n, 4), rotation flags, tie ids, offsets in the
+    segments' axes (n, 3), 0 but for _CONSTRAINED_OFFSET) and warnings for untied slave nodes.
+    part_nodes(pids, key): the node indices of parts (SSTYP 2 / 3)."""
     nn = len(xyz)
     node_half = shell_node_half(nn, sh_nodes, sh_t)
     slaves, segs, weights, tids, rots, offs, notes = [], [], [], [], [], [], []
@@ -330,8 +341,7 @@ def build_ties(b, node_ids, xyz, v0, node_mass, inertia, bc_mask, pm_index, rbs,
     keep = np.asarray(offs, bool)
     d0 = np.zeros((len(sl), 3))
     if keep.any():
-        R0 = segment_frame_np(xyz[seg[keep]])
-        d0[keep] = np.einsum("nij,nj->ni", R0, xyz[sl[keep]] - np.einsum("na,nak->nk", w[keep], xyz[seg[keep]]))
+        d0[keep] = _segment_offsets(xyz, sl[keep], seg[keep], w[keep])
     xyz[sl[~keep]] = np.einsum("na,nak->nk", w[~keep], xyz[seg[~keep]])
     v0[sl] = np.einsum("na,nak->nk", w, v0[seg])
     np.add.at(node_mass, seg.reshape(-1), (w * node_mass[sl][:, None]).reshape(-1))

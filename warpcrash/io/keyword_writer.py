@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..builder import ModelBuilder
+from ..constraints import tie_keyword
 from ..errors import InputError
 from ..model import Model
 
@@ -343,10 +344,7 @@ def _deck_lines(model) -> list[str]:
         else:
             nsid, sstyp = node_set(t["slave"]), 4
         msid, mstyp = surface_set(t["master"], t.get("master_segs"))
-        kind = "SHELL_EDGE" if t.get("rotations") or t.get("shell_edge") else "NODES"
-        form = "_BEAM_OFFSET" if t.get("moments") else ("_OFFSET" if t.get("offset") else
-                                                        ("_CONSTRAINED_OFFSET" if t.get("constrained_offset") else ""))
-        out += [f"*CONTACT_TIED_{kind}_TO_SURFACE{form}_ID\n", _row(t["cid"]), _row(nsid, msid, sstyp, mstyp), _row(0.0, 0.0),
+        out += [f"*{tie_keyword(t)}_ID\n", _row(t["cid"]), _row(nsid, msid, sstyp, mstyp), _row(0.0, 0.0),
                 _row(t.get("sfs", 1.0), 1.0, -t["tolerance"] if t["tolerance"] > 0.0 else 0.0)]  # SST < 0: the tie's reach
     if b.history_nodes:
         out.append("*DATABASE_HISTORY_NODE\n")
