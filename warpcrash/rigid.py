@@ -67,8 +67,10 @@ def _accumulate(m, c, I, w, pts):
 
 
 def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_part, sh_nodes, sh_part, sh_t,
-          bm_nodes, bm_part, part_area, node_index, curve_index=None, motions=None) -> RigidBodies | None:
-    """Bodies of builder ``b`` (ModelBuilder) from its finalized element tables; None if none."""
+          bm_nodes, bm_part, part_area, node_index, curve_index, motions) -> RigidBodies | None:
+    """Bodies of builder ``b`` (ModelBuilder) from its finalized element tables; None if none.
+    motions: the prescribed velocities (pid, dof, curve id, scale) as finalize resolved them (a
+    displacement, VAD 2, as its slope curve)."""
     nn = len(node_ids)
     rigid_parts = [int(p) for p in part_ids if b.materials[b.parts[int(p)].mid].law == 20]
     if not rigid_parts and not b.nodal_rigid_bodies:
@@ -242,7 +244,7 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
     # prescribed velocities (*BOUNDARY_PRESCRIBED_MOTION_RIGID)
     pm_curve = np.full((nbody, 6), -1, np.int64)
     pm_scale = np.zeros((nbody, 6))
-    for pid, dof, lcid, scale in (motions if motions is not None else [m[:4] for m in b.rigid_motion]):
+    for pid, dof, lcid, scale in motions:
         if pid not in body_of_part:
             raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID: part {pid} is not a *MAT_RIGID part")
         k = dof - 1 if dof <= 3 else dof - 2
