@@ -26,6 +26,8 @@
 #           (+ $HEADING_ARGS, e.g. "--param CRGYPOS=38")
 #   moments steering_moments.py: the road's moments about the front kingpins, fine mesh, 100-300 ms
 #           (+ $HEADING_ARGS)
+#   ncu_shell, ncu_tube, ncu_truck  Nsight Compute (--set full) on the 1M plate's, the 200k tube's and
+#           the fine truck's largest kernels (benchmarks/ncu_profile.py), details in the log
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=18), results in $OUT/lt
 #   idle    the fine-mesh idle run, results in $OUT/idle
 # Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).
@@ -67,6 +69,15 @@ for st in "$@"; do
     cmap)   timeout ${T_cmap:-200} python3 benchmarks/contact_work_map.py --scenario idle --times 10,30 --out "$OUT" ;;
     heading) timeout ${T_heading:-300} python3 benchmarks/truck_heading.py ${HEADING_ARGS:-} ;;
     moments) timeout ${T_moments:-300} python3 benchmarks/steering_moments.py --self-contact ${HEADING_ARGS:-} ;;
+    ncu_*)  k=${st#ncu_}; case $k in
+              shell) args="--kind shell --size 1000000"; re="shell_bt_forces|node_update"; n=4 ;;
+              tube)  args="--kind tube --size 200000 --precrush 0.3"; re="shell_bt_forces|node_update|contact_nodes_to_segments|contact_candidates"; n=8 ;;
+              truck) args="--kind truck --size 166783"; re="shell_bt_forces|node_update|contact_nodes_to_segments|beam_forces|hex_internal_forces|contact_candidates"; n=12 ;;
+            esac
+            timeout ${T_ncu:-300} ncu --clock-control none --profile-from-start off --kernel-name "regex:$re" \
+              --launch-skip ${NCU_SKIP:-6} --launch-count ${NCU_N:-$n} --set full --import-source no \
+              -o "$OUT/ncu_$k" python3 benchmarks/ncu_profile.py $args &&
+            ncu --import "$OUT/ncu_$k.ncu-rep" --page details ;;
     lt|idle) sc=$st; [ $st = lt ] && sc=linear_track
             T=T_$st; WARPCRASH_TRUCK_H=18 timeout ${!T:-540} python3 -m warpcrash.cli run scenarios/$sc.py \
               --device cuda --out "$OUT/$st" && python3 -m warpcrash.vehicles.checks $sc "$OUT/$st" --h 18 ;;

@@ -186,7 +186,7 @@ def _pulled_element_history(model, kind, end=1.2):
         if kind == "solid":
             sig, ep = s.stress.numpy()[0, 0], s.eps_p.numpy()[0]
         elif kind == "shell":
-            sig, ep = s.sh_stress.numpy()[1, 0], s.sh_eps_p.numpy()[1]
+            sig, ep = s.sh_stress.numpy()[0, 1], s.sh_eps_p.numpy()[1]  # the one shell's mid-surface point (row 1)
         else:
             sig, ep = s.bm_stress.numpy()[:, 0].mean(), s.bm_eps_p.numpy().mean()
         rec.append((t, float(s.x.numpy()[1 if kind != "solid" else 7, 0]), sig, ep))

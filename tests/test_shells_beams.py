@@ -189,7 +189,7 @@ def test_membrane_patch_test(device):
     nu = 0.3
     c = E / (1 - nu**2)
     sxx, syy, sxy = c * (D[0, 0] + nu * D[1, 1]), c * (D[1, 1] + nu * D[0, 0]), E / (1 + nu) * D[0, 1]
-    st = s.sh_stress.numpy().reshape(4, 3, 6)[:, 1]  # mid-surface point, element frame (e1 along side 1-2)
+    st = s.sh_stress.numpy().T[model.shell_point_rows()[:, 1]]  # mid-surface point, element frame (e1 along side 1-2)
     S = np.array([[sxx, sxy], [sxy, syy]])
     ref = np.abs(S).max()
     conn = np.array([[1, 2, 5, 4], [2, 3, 6, 5], [4, 5, 8, 7], [5, 6, 9, 8]]) - 1

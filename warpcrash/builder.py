@@ -85,6 +85,34 @@ class PrescribedVelocity:
 CONTACT_SIZE_CLASSES = 4  # segment size classes of a contact interface (ratio 2 in diagonal)
 
 
+SHELL_POINT_GROUP = 32  # shells whose integration points are interleaved (one warp of shell threads)
+
+
+def shell_point_rows(nips: np.ndarray, group: int = SHELL_POINT_GROUP):
+    """Rows of the shells' through-thickness points in the point arrays (stress, eps_p, ...):
+    point k of shell e at row offset[e] + k stride[e]. Shells go in aligned windows of ``group``
+    (the threads of one warp); each run of equal point count in a window stores its g shells'
+    point k in g consecutive rows (stride g), so a warp reads and writes each point's data in
+    one contiguous piece. Returns (offset, stride, shell of each row); no row is left unused."""
+    n = len(nips)
+    if n == 0:
+        z = np.zeros(0, np.int32)
+        return z, z, z
+    e = np.arange(n)
+    first = (e % group == 0) | np.concatenate([[True], nips[1:] != nips[:-1]])
+    run = np.cumsum(first) - 1
+    start = e[first]
+    length = np.diff(np.append(start, n))
+    base = np.concatenate([[0], np.cumsum(length * nips[start])[:-1]])
+    offset = (base[run] + e - start[run]).astype(np.int32)
+    stride = length[run].astype(np.int32)
+    owner = np.repeat(e, nips)
+    k = np.arange(len(owner)) - np.repeat(np.cumsum(nips) - nips, nips)
+    shell = np.empty(len(owner), np.int32)
+    shell[offset[owner] + k * stride[owner]] = owner
+    return offset, stride, shell
+
+
 def part_element_nodes(pidx, *tables) -> np.ndarray:
     """The node indices of the elements of part indices ``pidx``; tables: (connectivity, part
     index per element) pairs (shells, solids, beams)."""
@@ -1313,11 +1341,8 @@ class ModelBuilder:
                 e = deg[0]
                 raise InputError(f"*ELEMENT_SHELL {int(sh_ids[e])} (part {int(part_ids[sh_part[e]])}): collapsed element (zero area)")
             sh_t = np.array([self.sections[self.parts[int(part_ids[pi])].secid]["t"] for pi in sh_part])
-        sh_ip_offset = np.zeros(nsh, np.int32)
-        if nsh:
-            nips = part_nip[sh_part]
-            sh_ip_offset[1:] = np.cumsum(nips)[:-1]
-        n_sh_ip = int(part_nip[sh_part].sum()) if nsh else 0
+        sh_ip_offset, sh_ip_stride, sh_ip_shell = shell_point_rows(part_nip[sh_part] if nsh else np.zeros(0, np.int32))
+        n_sh_ip = len(sh_ip_shell)
 
         # beams (corotational, integrated section)
         bm_ids, bm_conn_ids, bm_pid = gather(self._bm_ids, self._bm_conn, self._bm_part, 2)
@@ -1688,7 +1713,8 @@ class ModelBuilder:
             sh_part_host=sh_part,
             sh_ip_offset=arr(sh_ip_offset, int),
             sh_rho_scale=arr(sh_rho_scale.astype(np.float32), float),
-            sh_ip_shell=arr(np.repeat(np.arange(nsh, dtype=np.int32), part_nip[sh_part]) if nsh else np.zeros(0, np.int32), int),
+            sh_ip_shell=arr(sh_ip_shell, int),
+            sh_ip_stride=arr(sh_ip_stride, int),
             sh_thick0=arr(sh_t.astype(np.float32), float),
             sh_ip_count=n_sh_ip,
             part_ip_start=arr(part_ip_start, int),

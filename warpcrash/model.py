@@ -13,7 +13,6 @@ import warp as wp
 
 from .kernels.common import mat34, vec6
 from .kernels.rigid_wall import WALL_CHUNK
-from .kernels.shell_bt import vec5
 
 
 
@@ -211,7 +210,8 @@ class Model:
     sh_nodes: wp.array  # (shell_count, 4) node indices (triangle: n3 = n4)
     sh_part: wp.array
     sh_part_host: np.ndarray
-    sh_ip_offset: wp.array  # first row of this shell's integration points in the ip arrays
+    sh_ip_offset: wp.array  # row of this shell's first integration point in the point arrays
+    sh_ip_stride: wp.array  # rows between its points: point k at sh_ip_offset + k sh_ip_stride (builder.shell_point_rows)
     sh_rho_scale: wp.array  # density factor from mass scaling (1 = none)
     sh_ip_shell: wp.array  # the shell of each integration-point row (the inverse of sh_ip_offset)
     sh_thick0: wp.array  # initial thickness [mm]
@@ -402,6 +402,14 @@ class Model:
     def shell_count(self) -> int:
         return len(self.shell_ids)
 
+    def shell_point_rows(self) -> np.ndarray:
+        """(shell_count, largest point count) host table: column k holds the row of each shell's
+        point k in the point arrays (sh_stress, sh_eps_p, ...), -1 past its part's NIP."""
+        nip = self.part_nip.numpy()[self.sh_part_host]
+        k = np.arange(int(nip.max()) if len(nip) else 0)
+        rows = self.sh_ip_offset.numpy()[:, None] + k[None, :] * self.sh_ip_stride.numpy()[:, None]
+        return np.where(k[None, :] < nip[:, None], rows, -1)
+
     @property
     def beam_count(self) -> int:
         return len(self.beam_ids)
@@ -448,10 +456,10 @@ class Model:
             alpha=wp.zeros(nr, dtype=wp.vec3, device=d),
             moment=wp.zeros(nr, dtype=wp.vec3, device=d),
             sh_thick=wp.clone(self.sh_thick0),
-            sh_stress=wp.zeros(max(self.sh_ip_count, 1), dtype=vec6, device=d),
+            sh_stress=wp.zeros((6, max(self.sh_ip_count, 1)), dtype=float, device=d),
             sh_eps_p=wp.zeros(max(self.sh_ip_count, 1), dtype=float, device=d),
-            sh_back=wp.zeros(max(self.sh_ip_count, 1) if kin else 1, dtype=vec6, device=d),
-            sh_hg=wp.zeros(ns, dtype=vec5, device=d),
+            sh_back=wp.zeros((6, max(self.sh_ip_count, 1) if kin else 1), dtype=float, device=d),
+            sh_hg=wp.zeros((5, ns), dtype=float, device=d),
             sh_ie=wp.zeros(ns, dtype=wp.float64, device=d),
             sh_hge=wp.zeros(ns, dtype=wp.float64, device=d),
             sh_failed=wp.zeros(ns, dtype=int, device=d),
@@ -620,12 +628,13 @@ class State:
     omega: wp.array = None
     alpha: wp.array = None
     moment: wp.array = None
-    # shells: thickness [mm]; per integration point: local stress (Voigt, zz = 0) [GPa], eps_p;
-    # hourglass generalized forces, internal / hourglass energy [J], failed (1 eroded, 2 collapsed)
+    # shells: thickness [mm]; per integration point row (Model.shell_point_rows): local stress
+    # (Voigt, zz = 0) [GPa], component-major (6, rows), eps_p; hourglass generalized forces
+    # (5, shells), internal / hourglass energy [J], failed (1 eroded, 2 collapsed)
     sh_thick: wp.array = None
     sh_stress: wp.array = None
     sh_eps_p: wp.array = None
-    sh_back: wp.array = None  # MAT_003 back stress per point (plane-stress form b, dev b = alpha) [GPa]; 1 row without MAT_003
+    sh_back: wp.array = None  # MAT_003 back stress per point, (6, rows) (plane-stress form b, dev b = alpha) [GPa]; 1 row without MAT_003
     sh_hg: wp.array = None
     sh_ie: wp.array = None
     sh_hge: wp.array = None

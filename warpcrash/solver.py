@@ -112,6 +112,7 @@ def shell_sections(m: Model) -> ShellSections:
     """The shell kernels' view of a Model's shells and their sections."""
     sh = ShellSections()
     sh.nodes, sh.part, sh.ip_offset, sh.ip_shell, sh.rho_scale = m.sh_nodes, m.sh_part, m.sh_ip_offset, m.sh_ip_shell, m.sh_rho_scale
+    sh.ip_stride = m.sh_ip_stride
     for name in ("part_mat", "part_hg_type", "part_hg_coef", "part_ip_start", "part_nip", "part_shear_factor",
                  "part_stiffness_damping", "part_thick_update", "quad_z", "quad_w"):
         setattr(sh, name, getattr(m, name))

@@ -306,11 +306,11 @@ def element_results(model: Model, s: State) -> dict:
         out["solid"] = dict(ids=model.hex_ids, von_mises=_von_mises(st), eps_p=s.eps_p.numpy(), failed=s.failed.numpy())
     if model.shell_count:
         nip = model.part_nip.numpy()[model.sh_part_host]
-        off = model.sh_ip_offset.numpy()
-        st = s.sh_stress.numpy().astype(np.float64)
+        rows = model.shell_point_rows()
+        st = s.sh_stress.numpy().astype(np.float64).T  # (rows, 6)
         ep = s.sh_eps_p.numpy()
-        mid = off + nip // 2
-        ep_max = np.maximum.reduceat(ep[: off[-1] + nip[-1]], off) if len(off) else np.zeros(0)
+        mid = rows[np.arange(len(nip)), nip // 2]
+        ep_max = np.where(rows >= 0, ep[np.maximum(rows, 0)], -np.inf).max(axis=1)
         out["shell"] = dict(ids=model.shell_ids, von_mises=_von_mises(st[mid]), eps_p=ep_max,
                             thickness=s.sh_thick.numpy(), failed=s.sh_failed.numpy())
     if model.beam_count:

@@ -35,6 +35,20 @@ def corotational_axes(p0: wp.vec3, p1: wp.vec3, p2: wp.vec3, p3: wp.vec3):
 
 
 @wp.func
+def column_vec6(a: wp.array2d(dtype=float), p: int):
+    # row p of a component-major (6, rows) array: each component's rows are contiguous, so the
+    # threads of a warp reading consecutive rows make one coalesced access per component
+    return vec6(a[0, p], a[1, p], a[2, p], a[3, p], a[4, p], a[5, p])
+
+
+@wp.func
+def set_column_vec6(a: wp.array2d(dtype=float), p: int, v: vec6):
+    # the store of column_vec6
+    for c in range(6):
+        a[c, p] = v[c]
+
+
+@wp.func
 def voigt_to_mat(s: vec6):
     return wp.mat33(s[0], s[3], s[5], s[3], s[1], s[4], s[5], s[4], s[2])
 

@@ -18,7 +18,7 @@ order, so both give the same state bit for bit.
 """
 import warp as wp
 
-from .common import BIG_DT, CurveTable, corotational_axes, vec6, voigt_double_dot
+from .common import BIG_DT, CurveTable, column_vec6, corotational_axes, set_column_vec6, vec6, voigt_double_dot
 from .materials import (
     LAW_PIECEWISE_LINEAR_PLASTICITY,
     LAW_PLASTIC_KINEMATIC,
@@ -62,7 +62,7 @@ def plane_stress_update(
     eps_p: float,
     curves: CurveTable,
     h: float,
-    back: wp.array(dtype=vec6),
+    back: wp.array2d(dtype=float),
     p: int,
 ):
     # sigma_zz = 0 update of one stress point: plane-stress elastic trial, then the plane-stress
@@ -80,13 +80,15 @@ def plane_stress_update(
     if law == LAW_PIECEWISE_LINEAR_PLASTICITY or law == LAW_PLASTIC_KINEMATIC:
         fs = flow_stress(mats, curves, m, vec6(de[0], de[1], -(de[0] + de[1]), de[3], de[4], de[5]), h)
         kinematic = law == LAW_PLASTIC_KINEMATIC
+        b = vec6()
         if kinematic:
-            sig = sig - back[p]
+            b = column_vec6(back, p)
+            sig = sig - b
         sig, ep, lam = plane_stress_radial_return(sig, eps_p, E, nu, fs, curves)
         tr_eta = sig[0] + sig[1]
         if kinematic:
-            b = back[p] + sig * (2.0 / 3.0 * fs.kin * lam)  # d b = 2/3 H_kin lam eta
-            back[p] = b
+            b = b + sig * (2.0 / 3.0 * fs.kin * lam)  # d b = 2/3 H_kin lam eta
+            set_column_vec6(back, p, b)
             sig = sig + b
         fail = mats.params[m, P_FAIL]
         if fail > 0.0 and ep >= fail:
@@ -130,7 +132,8 @@ class ShellSections:
 
     nodes: wp.array2d(dtype=int)  # (shells, 4); triangles n3 = n4
     part: wp.array(dtype=int)
-    ip_offset: wp.array(dtype=int)  # first integration-point row of each shell
+    ip_offset: wp.array(dtype=int)  # row of each shell's first integration point
+    ip_stride: wp.array(dtype=int)  # rows between a shell's points (point k at ip_offset + k ip_stride)
     ip_shell: wp.array(dtype=int)  # the shell of each integration-point row
     rho_scale: wp.array(dtype=float)  # density factor from mass scaling (1 = none)
     part_mat: wp.array(dtype=int)
@@ -175,7 +178,7 @@ def shell_kinematics(
     h: float,
     e: int,
     sh_thick: wp.array(dtype=float),
-    sh_hg: wp.array(dtype=vec5),
+    sh_hg: wp.array2d(dtype=float),  # (5, shells): component-major
     sh_hge: wp.array(dtype=wp.float64),
     sh_failed: wp.array(dtype=int),
     elem_dt: wp.array(dtype=float),
@@ -271,7 +274,7 @@ def shell_kinematics(
         kb = qm * E * t * t * t * A * bb / 192.0
         qd = vec5(wp.dot(gam, VX), wp.dot(gam, VY), wp.dot(gam, VZ), wp.dot(gam, WX), wp.dot(gam, WY))
         kk = vec5(km, km, kw, kb, kb)
-        Hq = sh_hg[e]
+        Hq = vec5(sh_hg[0, e], sh_hg[1, e], sh_hg[2, e], sh_hg[3, e], sh_hg[4, e])
         dHG = float(0.0)
         stiff = sh.part_hg_type[part] > 3
         tau = Ls / c
@@ -284,7 +287,7 @@ def shell_kinematics(
                 qv = kk[j] * tau * qd[j]
                 dHG += 0.5 * (Hq[j] + qv) * qd[j] * h
                 Hq[j] = qv
-        sh_hg[e] = Hq  # the hourglass forces of this cycle (shell_element_update reads them)
+            sh_hg[j, e] = Hq[j]  # the hourglass forces of this cycle (shell_element_update reads them)
         sh_hge[e] = sh_hge[e] + wp.float64(dHG)
 
     beta = sh.part_stiffness_damping[part]
@@ -320,7 +323,7 @@ def shell_point_stress(
     beta: float,
     s_old: vec6,
     eps_p: float,
-    back: wp.array(dtype=vec6),
+    back: wp.array2d(dtype=float),
     p: int,
 ):
     # one integration point's (row p) plane-stress update; returns (sigma, eps_p, work, sf) with work =
@@ -357,11 +360,12 @@ def shell_force_stress(m: int, mats: MaterialTable, r: shell_rates, zeta: float,
 @wp.func
 def shell_section_data(sh: ShellSections, mats: MaterialTable, sh_thick: wp.array(dtype=float), e: int):
     # what the through-thickness loop needs: material row and law, thickness, shear factor,
-    # stiffness damping, first row of the part's rule, first point row of the shell, point count
+    # stiffness damping, first row of the part's rule, the shell's first point row, the rows
+    # between its points, point count
     part = sh.part[e]
     m = sh.part_mat[part]
     return (m, mats.law[m], sh_thick[e], sh.part_shear_factor[part], sh.part_stiffness_damping[part],
-            sh.part_ip_start[part], sh.ip_offset[e], sh.part_nip[part])
+            sh.part_ip_start[part], sh.ip_offset[e], sh.ip_stride[e], sh.part_nip[part])
 
 
 @wp.func
@@ -385,7 +389,7 @@ def shell_element_update(
     Am: float,
     acc: wp.vec3,
     sh_thick: wp.array(dtype=float),
-    sh_hg: wp.array(dtype=vec5),
+    sh_hg: wp.array2d(dtype=float),  # (5, shells): component-major
     sh_ie: wp.array(dtype=wp.float64),
     sh_failed: wp.array(dtype=int),
     f: wp.array(dtype=wp.vec3),
@@ -396,7 +400,7 @@ def shell_element_update(
     e1, e2, e3, X, Y, Z, A, B1, B2 = shell_frame(wp.vec3(0.0), shell_corner(sh, x, e, 1), shell_corner(sh, x, e, 2),
                                                  shell_corner(sh, x, e, 3))
     gam = hourglass_gamma(X, Y, B1, B2)
-    Qh = sh_hg[e]
+    Qh = vec5(sh_hg[0, e], sh_hg[1, e], sh_hg[2, e], sh_hg[3, e], sh_hg[4, e])
     Nc = vec4(0.25, 0.25, 0.25, 0.25)
     FX = vec4()
     FY = vec4()
@@ -437,10 +441,10 @@ def shell_bt_forces(
     dt_offset: int,
     # state
     sh_thick: wp.array(dtype=float),
-    sh_stress: wp.array(dtype=vec6),
+    sh_stress: wp.array2d(dtype=float),  # (6, point rows): component-major
     sh_eps_p: wp.array(dtype=float),
-    sh_back: wp.array(dtype=vec6),  # MAT_003 back stress per point (one row unless the model has MAT_003 BETA < 1)
-    sh_hg: wp.array(dtype=vec5),
+    sh_back: wp.array2d(dtype=float),  # MAT_003 back stress per point (one row unless the model has MAT_003 BETA < 1)
+    sh_hg: wp.array2d(dtype=float),  # (5, shells): component-major
     sh_ie: wp.array(dtype=wp.float64),
     sh_hge: wp.array(dtype=wp.float64),
     sh_failed: wp.array(dtype=int),
@@ -459,15 +463,16 @@ def shell_bt_forces(
     r, ok = shell_kinematics(sh, mats, x, v, omega, h, e, sh_thick, sh_hg, sh_hge, sh_failed, elem_dt, dt_offset + e)
     if ok == 0:
         return
-    m, law, t, kappa, beta, ip0, off, nip = shell_section_data(sh, mats, sh_thick, e)
+    m, law, t, kappa, beta, ip0, off, stride, nip = shell_section_data(sh, mats, sh_thick, e)
     NM = vec6()
     Q = wp.vec2()
     acc = wp.vec3()
     for k in range(nip):
+        p = off + k * stride
         s_new, ep, w, sf = shell_point_stress(law, m, mats, curves, r, sh.quad_z[ip0 + k], sh.quad_w[ip0 + k] * 0.5 * t, t,
-                                              h, kappa, beta, sh_stress[off + k], sh_eps_p[off + k], sh_back, off + k)
-        sh_stress[off + k] = s_new
-        sh_eps_p[off + k] = ep
+                                              h, kappa, beta, column_vec6(sh_stress, p), sh_eps_p[p], sh_back, p)
+        set_column_vec6(sh_stress, p, s_new)
+        sh_eps_p[p] = ep
         NM, Q, acc = shell_add_point(NM, Q, acc, sh.quad_z[ip0 + k], sh.quad_w[ip0 + k], t, sf, w)
     shell_element_update(sh, x, e, NM, Q, r[8], acc, sh_thick, sh_hg, sh_ie, sh_failed, f, moment)
 
@@ -483,7 +488,7 @@ def shell_section_kinematics(
     dt_offset: int,
     sh_thick: wp.array(dtype=float),
     # state
-    sh_hg: wp.array(dtype=vec5),
+    sh_hg: wp.array2d(dtype=float),  # (5, shells): component-major
     sh_hge: wp.array(dtype=wp.float64),
     sh_failed: wp.array(dtype=int),
     # outputs
@@ -510,18 +515,18 @@ def shell_point_stresses(
     rates: wp.array(dtype=shell_rates),
     points_per_thread: int,
     # state
-    sh_stress: wp.array(dtype=vec6),
+    sh_stress: wp.array2d(dtype=float),
     sh_eps_p: wp.array(dtype=float),
-    sh_back: wp.array(dtype=vec6),
+    sh_back: wp.array2d(dtype=float),
     # output
     point_work: wp.array(dtype=vec4),
 ):
     """Split path, stage 2 (per integration point): the plane-stress updates and works,
-    points_per_thread consecutive rows per thread (1 on a GPU; on the CPU a shell's data is then read
-    once for its run of points)."""
+    points_per_thread consecutive rows per thread (1 on a GPU; on the CPU a shell's data is read
+    again only where the row's shell changes)."""
     tid = wp.tid()
     h = dt[1]
-    n = sh_stress.shape[0]
+    n = sh_eps_p.shape[0]
     e_cur = int(-1)
     active = bool(False)
     r = shell_rates()
@@ -530,7 +535,9 @@ def shell_point_stresses(
     t = float(0.0)
     kappa = float(0.0)
     beta = float(0.0)
-    row0 = int(0)
+    ip0 = int(0)
+    off = int(0)
+    stride = int(1)
     for q in range(points_per_thread):
         p = tid * points_per_thread + q
         if p < n:
@@ -539,13 +546,13 @@ def shell_point_stresses(
                 e_cur = e
                 active = shell_is_active(sh, mats, sh_failed, e)
                 r = rates[e]
-                m, law, t, kappa, beta, ip0, off, nip = shell_section_data(sh, mats, sh_thick, e)
-                row0 = ip0 - off
+                m, law, t, kappa, beta, ip0, off, stride, nip = shell_section_data(sh, mats, sh_thick, e)
             if active:
-                wt = sh.quad_w[row0 + p] * 0.5 * t
-                s_new, ep, w, sf = shell_point_stress(law, m, mats, curves, r, sh.quad_z[row0 + p], wt, t, h, kappa, beta,
-                                                      sh_stress[p], sh_eps_p[p], sh_back, p)
-                sh_stress[p] = s_new
+                k = ip0 + (p - off) // stride  # the point's row of the part's rule
+                wt = sh.quad_w[k] * 0.5 * t
+                s_new, ep, w, sf = shell_point_stress(law, m, mats, curves, r, sh.quad_z[k], wt, t, h, kappa, beta,
+                                                      column_vec6(sh_stress, p), sh_eps_p[p], sh_back, p)
+                set_column_vec6(sh_stress, p, s_new)
                 sh_eps_p[p] = ep
                 point_work[p] = w
 
@@ -557,11 +564,11 @@ def shell_resultant_forces(
     x: wp.array(dtype=wp.vec3d),
     dt: wp.array(dtype=float),
     rates: wp.array(dtype=shell_rates),
-    sh_stress: wp.array(dtype=vec6),
+    sh_stress: wp.array2d(dtype=float),
     point_work: wp.array(dtype=vec4),
     # state
     sh_thick: wp.array(dtype=float),
-    sh_hg: wp.array(dtype=vec5),
+    sh_hg: wp.array2d(dtype=float),  # (5, shells): component-major
     sh_ie: wp.array(dtype=wp.float64),
     sh_failed: wp.array(dtype=int),
     # outputs
@@ -574,12 +581,13 @@ def shell_resultant_forces(
         return
     h = dt[1]
     r = rates[e]
-    m, law, t, kappa, beta, ip0, off, nip = shell_section_data(sh, mats, sh_thick, e)
+    m, law, t, kappa, beta, ip0, off, stride, nip = shell_section_data(sh, mats, sh_thick, e)
     NM = vec6()
     Q = wp.vec2()
     acc = wp.vec3()
     for k in range(nip):
+        p = off + k * stride
         zeta = sh.quad_z[ip0 + k]
-        sf = shell_force_stress(m, mats, r, zeta, t, h, kappa, beta, sh_stress[off + k])
-        NM, Q, acc = shell_add_point(NM, Q, acc, zeta, sh.quad_w[ip0 + k], t, sf, point_work[off + k])
+        sf = shell_force_stress(m, mats, r, zeta, t, h, kappa, beta, column_vec6(sh_stress, p))
+        NM, Q, acc = shell_add_point(NM, Q, acc, zeta, sh.quad_w[ip0 + k], t, sf, point_work[p])
     shell_element_update(sh, x, e, NM, Q, r[8], acc, sh_thick, sh_hg, sh_ie, sh_failed, f, moment)
