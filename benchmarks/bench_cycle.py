@@ -200,10 +200,10 @@ def state_bytes(model, s) -> int:
 
 
 def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex", precrush: float = 0.0,
-          kernels: bool = False, shell_split: bool = False) -> dict:
+          kernels: bool = False, shell_split: bool = False, concurrent: bool = True) -> dict:
     build = {"shell": build_plate, "tube": build_tube, "hex": build_block, "truck": build_truck}[kind]
     model = build(n_target, device)
-    solver = wc.ExplicitSolver(model, shell_split=shell_split)
+    solver = wc.ExplicitSolver(model, shell_split=shell_split, concurrent=concurrent)
     cuda = wp.get_device(device).is_cuda
     s = model.state()
     solver.advance(s, 64)  # warm-up (compile, capture; CPU: recorded launches)
@@ -229,12 +229,14 @@ def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex",
 
 
 def captured_equals_uncaptured(device: str, n_target: int = 20000, cycles: int = 300, build=None) -> float:
-    """Max relative difference of glstat energies between a captured and an uncaptured run (a hex
-    block, or ``build``: the tube checks the contact rebuild captured with its cycles)."""
+    """Max relative difference of glstat energies between a captured run (its force sources
+    concurrent on a GPU) and an uncaptured one with the sources one after another (a hex block,
+    or ``build``: the tube checks the contact rebuild captured with its cycles, the truck every
+    source)."""
     res = []
     for graph in (True, False):
         model = (build or build_block)(n_target, device)
-        solver = wc.ExplicitSolver(model)
+        solver = wc.ExplicitSolver(model, concurrent=graph)
         s = model.state()
         solver.advance(s, cycles, use_graph=graph)
         e = energy_snapshot(model, s)
@@ -252,6 +254,8 @@ def main():
     p.add_argument("--kernels", action="store_true", help="CUDA: also print every kernel's device us per cycle (uncaptured)")
     p.add_argument("--shells", default="fused", choices=["fused", "split", "both"],
                    help="shell stages: one thread per shell (fused), three launches (split; kind printed with /s), or both")
+    p.add_argument("--concurrent", default="on", choices=["on", "off", "both"],
+                   help="GPU: the force sources on streams of their own (on), one after another (off; kind printed with /1), or both")
     a = p.parse_args()
     dev = a.device
     cuda = wp.get_device(dev).is_cuda
@@ -262,16 +266,19 @@ def main():
         print(f"captured vs uncaptured glstat max rel diff: {captured_equals_uncaptured(dev):.2e}")
         if "tube" in a.kinds:
             print(f"  with contact (tube 5k): {captured_equals_uncaptured(dev, 5000, 300, build_tube):.2e}")
+        if "truck" in a.kinds:
+            print(f"  the truck (20k elements): {captured_equals_uncaptured(dev, 20000, 300, build_truck):.2e}")
     print("stage columns: device us per cycle of each stage captured alone (broad = rebuild / NSBCS)")
     print(f"{'kind':>7} {'elements':>9} {'nodes':>9} {'us/cycle':>9} {'elem-cyc/s':>11} {'elem':>6} {'cont':>6} {'broad':>6} {'dt':>5} {'node':>6} {'cons':>5} {'mem MB':>7} {'floor us':>8} {'x floor':>7}")
     paths = {"fused": [False], "split": [True], "both": [False, True]}[a.shells]
+    modes = {"on": [True], "off": [False], "both": [True, False]}[a.concurrent]
     for kind in a.kinds.split(","):
-        for n, split in ((n, split) for n in sizes for split in (paths if kind != "hex" else [False])):
+        for n, split, conc in ((n, split, c) for n in sizes for split in (paths if kind != "hex" else [False]) for c in modes):
             r = bench(n, dev, a.cycles if cuda else max(a.cycles // 10, 10), bw, kind, a.precrush if kind == "tube" else 0.0,
-                      a.kernels, split)
+                      a.kernels, split, conc)
             st = r["stages"]
             ratio = r["us"] / r["floor"] if math.isfinite(r["floor"]) else float("nan")
-            print(f"{kind + ('/s' if split else ''):>7} {r['elements']:9d} {r['nodes']:9d} {r['us']:9.1f} {r['ecps']:11.3e} {st['elements']:6.1f} "
+            print(f"{kind + ('/s' if split else '') + ('' if conc else '/1'):>7} {r['elements']:9d} {r['nodes']:9d} {r['us']:9.1f} {r['ecps']:11.3e} {st['elements']:6.1f} "
                   f"{st.get('contact', 0.0):6.1f} {st.get('broad', 0.0):6.1f} {st['time_step']:5.1f} {st['nodes']:6.1f} "
                   f"{st.get('constraints', 0.0):5.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}"
                   f"   (dt {1e3 * r['dt']:.3g} us, contact overflow {r['overflow']})", flush=True)

@@ -5,7 +5,8 @@
 #   bench   benchmarks/bench_cycle.py hex/shell 10k..2M and the tube with contact
 #   fine    the tube crush with a 1.25 mm mesh (mesh convergence, too slow for the CPU)
 #   gtests  the rigid-body, capture and contact tests on cuda:0 (tiled reductions, broad-phase replay)
-#   truck   bench_cycle.py, the fine truck (h 18 mm), per-kernel times (shells fused and split: SHELLS=both)
+#   truck   bench_cycle.py, the fine truck (h 18 mm), per-kernel times (shells fused and split: SHELLS=both;
+#           force sources concurrent and one after another: CONC=both)
 #   shell   bench_cycle.py, the 1M-shell plate, per-kernel times
 #   tube200 bench_cycle.py, the 200k tube with contact, per-kernel times
 #   variants bench_kernel_variants.py, 1M shells: block sizes, register caps (+ $VEXTRA: --extra N=F)
@@ -48,9 +49,9 @@ for st in "$@"; do
     fine)   timeout 500 python3 benchmarks/gpu_checks.py --device cuda --h 1.25 --repeat-end 0.5 ;;
     gtests) WARPCRASH_TEST_DEVICE=cuda:0 timeout ${T_gtests:-200} python3 -m pytest -q -p no:cacheprovider \
               tests/test_rigid.py tests/test_capture.py tests/test_contact.py ;;
-    truck)  timeout ${T_truck:-300} python3 benchmarks/bench_cycle.py --kinds truck --sizes 166783 --kernels --shells ${SHELLS:-both} ;;
+    truck)  timeout ${T_truck:-300} python3 benchmarks/bench_cycle.py --kinds truck --sizes 166783 --kernels --shells ${SHELLS:-both} --concurrent ${CONC:-both} ;;
     shell)  timeout ${T_shell:-200} python3 benchmarks/bench_cycle.py --kinds shell --sizes 1000000 --kernels --shells ${SHELLS:-both} ;;
-    tube200) timeout ${T_tube200:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --kernels --shells ${SHELLS:-both} ;;
+    tube200) timeout ${T_tube200:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --kernels --shells ${SHELLS:-both} --concurrent ${CONC:-both} ;;
     variants) timeout ${T_variants:-300} python3 benchmarks/bench_kernel_variants.py --n 1000000 \
               --only "base,block 256,block 64,maxreg 168/128,maxreg 128/256,maxreg 128/128,maxreg 96/128,${VONLY:-}" ${VEXTRA:-} ;;
     shellcmp) timeout ${T_shellcmp:-200} python3 benchmarks/bench_kernel_variants.py --n 1000000 \

@@ -136,10 +136,12 @@ def contact_surface(c) -> ContactSurface:
 class ExplicitSolver:
     """Advances a State of one Model; holds only scratch arrays, no global state."""
 
-    def __init__(self, model: Model, shell_split: bool = False):
+    def __init__(self, model: Model, shell_split: bool = False, concurrent: bool = True):
         """shell_split: run the shells in three launches (kinematics per shell -> stress per
         integration point -> resultants per shell) instead of one thread per shell through all
-        three; the same results (bit for bit on the CPU), a choice of speed only."""
+        three; the same results (bit for bit on the CPU), a choice of speed only. concurrent (a
+        GPU): run the cycle's independent force sources on streams of their own (branches of the
+        captured graph); False runs them one after another, as on the CPU."""
         self.model = model
         n = max(model.element_count, 1)
         self.dt_partial = wp.zeros((n + DT_CHUNK - 1) // DT_CHUNK, dtype=float, device=model.device)  # one per block
@@ -183,15 +185,68 @@ class ExplicitSolver:
         self._prescribed_speed = prescribed_speed_bound(model) if model.contacts else 0.0
         # per interface: slave nodes that had more candidates than CONTACT_CANDIDATES (summed over rebuilds)
         self.contact_overflow = wp.zeros(max(len(model.contacts), 1), dtype=int, device=model.device)
+        self._force_tasks = self._force_sources()
+        dev = wp.get_device(model.device)
+        self.concurrent = bool(concurrent) and dev.is_cuda and len(self._force_tasks) > 1
+        self._streams = [wp.Stream(dev) for _ in self._force_tasks] if self.concurrent else []
+        self._events = [wp.Event(dev) for _ in self._force_tasks] if self.concurrent else []
+
+    def _force_sources(self) -> list:
+        """The cycle's force sources present in the model, as (name, stage, the sources whose
+        results it reads): each only adds to f / moment / fc (atomics) and writes its own
+        history, so they may run at once. Contact and pressure read this cycle's failure flags of
+        the shells and solids (a failed element's segments carry nothing), so they follow those.
+        On the CPU, and with concurrent=False, they run in this order."""
+        m = self.model
+        tasks = [("hexes", self._hex_forces, (), m.hex_count),
+                 ("discrete", self._discrete_forces, (), m.discrete_count),
+                 ("shells", self._shell_forces, (), m.shell_count),
+                 ("pressure", self._pressure_forces, ("shells",), m.pr_shells.shape[0]),
+                 ("beams", self._beam_forces, (), m.beam_count),
+                 ("contact", self._contact_interfaces, ("hexes", "shells"), len(m.contacts)),
+                 ("constraints", self._penalty_constraints, (), m.joint_pair_count + m.weld_count + m.tpen_count)]
+        names = {t[0] for t in tasks if t[3]}
+        return [(name, fn, tuple(d for d in deps if d in names)) for name, fn, deps, n in tasks if n]
+
+    def _run_tasks(self, s: State, tasks: list) -> None:
+        """Run stages (name, fn, dependencies): on a GPU each on a stream of its own, forked from
+        and joined back to the device's current stream (branches of a graph being captured),
+        after the tasks it depends on; otherwise one after another."""
+        if not self.concurrent:
+            for _, fn, _ in tasks:
+                fn(s)
+            return
+        main = wp.get_stream(self.model.device)
+        done = {}
+        for (name, fn, deps), st, ev in zip(tasks, self._streams, self._events):
+            st.wait_stream(main)
+            for d in deps:
+                st.wait_event(done[d])
+            with wp.ScopedStream(st, sync_enter=False):
+                fn(s)
+            done[name] = st.record_event(ev)
+        for ev in done.values():
+            main.wait_event(ev)
 
     # ------------------------------------------------------------------ stages
     def element_forces(self, s: State) -> None:
         """f^n from the element families at x^n, and each element's stable dt."""
+        self._clear_forces(s, contact=False)
+        for family in (self._hex_forces, self._discrete_forces, self._shell_forces, self._pressure_forces, self._beam_forces):
+            family(s)
+
+    def _clear_forces(self, s: State, contact: bool = True) -> None:
+        """The cycle's force accumulators to zero (and, with contact, the contact / penalty-tie
+        force fc)."""
         m = self.model
-        off = m.dt_offsets
         s.f.zero_()
         if m.has_rotations:
             s.moment.zero_()
+        if contact and (m.contacts or m.tpen_count):
+            s.fc.zero_()
+
+    def _hex_forces(self, s: State) -> None:
+        m = self.model
         if m.hex_count:
             wp.launch(
                 hex_internal_forces,
@@ -202,15 +257,22 @@ class ExplicitSolver:
                 outputs=[s.stress, s.eps_p, s.back, s.hg_stress, s.visc_stress, s.ie, s.hge, s.failed, s.f, s.elem_dt, s.status],
                 device=m.device,
             )
+
+    def _discrete_forces(self, s: State) -> None:
+        m = self.model
         if m.discrete_count:
             wp.launch(
                 discrete_forces,
                 m.discrete_count,
                 inputs=[m.d_nodes, m.d_kind, m.d_coef, m.d_curve, m.d_len0, m.d_scale, m.curves,
-                        m.mass, s.x, s.v, s.dt, off["discrete"]],
+                        m.mass, s.x, s.v, s.dt, m.dt_offsets["discrete"]],
                 outputs=[s.d_force, s.d_ie, s.f, s.elem_dt],
                 device=m.device,
             )
+
+    def _shell_forces(self, s: State) -> None:
+        m = self.model
+        off = m.dt_offsets
         if m.shell_count and not self.shell_split:
             wp.launch(shell_bt_forces, m.shell_count,
                       inputs=[self._shells, m.mats, m.curves, s.x, s.v, s.omega, s.dt, off["shell"]],
@@ -229,15 +291,21 @@ class ExplicitSolver:
             wp.launch(shell_resultant_forces, m.shell_count,
                       inputs=[sh, m.mats, s.x, s.dt, rates, s.sh_stress, work],
                       outputs=[s.sh_thick, s.sh_hg, s.sh_ie, s.sh_failed, s.f, s.moment], device=m.device)
+
+    def _pressure_forces(self, s: State) -> None:
+        m = self.model
         if m.pr_shells.shape[0]:
             s.f_press.zero_()
             wp.launch(segment_pressure_forces, m.pr_shells.shape[0],
                       inputs=[m.pr_nodes, m.pr_shells, s.sh_failed, m.pr_curve, m.pr_scale, m.curves, s.x, s.time],
                       outputs=[s.f_press], device=m.device)
+
+    def _beam_forces(self, s: State) -> None:
+        m = self.model
         if m.beam_count:
             b, rates, lm, work = self._beams, self._beam_rates, self._beam_mid_length, self._beam_point_work
             wp.launch(beam_section_kinematics, m.beam_count,
-                      inputs=[b, m.mats, s.x, s.v, s.omega, s.dt, off["beam"], s.bm_failed],
+                      inputs=[b, m.mats, s.x, s.v, s.omega, s.dt, m.dt_offsets["beam"], s.bm_failed],
                       outputs=[s.bm_e2, rates, lm, s.elem_dt], device=m.device)
             per = 1 if wp.get_device(m.device).is_cuda else BEAM_CPU_POINTS
             wp.launch(beam_section_stress, (m.bm_sp_count + per - 1) // per,
@@ -279,10 +347,12 @@ class ExplicitSolver:
 
     def contact_forces(self, s: State) -> None:
         """Penalty contact forces of every interface (added to f and to the contact array fc)."""
+        if self.model.contacts:
+            s.fc.zero_()
+            self._contact_interfaces(s)
+
+    def _contact_interfaces(self, s: State) -> None:
         m = self.model
-        if not m.contacts:
-            return
-        s.fc.zero_()
         for k, (cs, g, cen, (cand, count)) in enumerate(zip(self._surfaces, self._grids, self._centroids, self._cands)):
             cf = self._contact_fields(s, k)
             n = cs.slave_nodes.shape[0]
@@ -307,6 +377,12 @@ class ExplicitSolver:
     def constraint_forces(self, s: State) -> None:
         """Penalty joints and spotwelds (node-pair springs, kernels/constraints.py); the tied slave
         nodes' forces to their segments."""
+        if self.model.tpen_count and not self.model.contacts:
+            s.fc.zero_()
+        self._penalty_constraints(s)
+        self._tie_transfer(s)
+
+    def _penalty_constraints(self, s: State) -> None:
         m = self.model
         c = m.cons
         if m.joint_pair_count:
@@ -319,12 +395,13 @@ class ExplicitSolver:
                               s.omega, s.dt, s.time],
                       outputs=[s.f, s.weld_rot, s.weld_failed, s.weld_fail_time, s.weld_fn, s.weld_fs], device=m.device)
         if m.tpen_count:  # penalty (OFFSET) ties, booked with the contacts' work
-            if not m.contacts:
-                s.fc.zero_()
             wp.launch(tied_offset_forces, m.tpen_count,
                       inputs=[m.tpen_slave, m.tpen_seg, m.tpen_w, m.tpen_d0, m.tpen_scale, m.tpen_meff, m.tpen_rot,
                               m.tpen_ieff, s.x, s.omega, s.dt],
                       outputs=[s.f, s.fc, s.moment, s.tpen_theta], device=m.device)
+
+    def _tie_transfer(self, s: State) -> None:
+        m = self.model
         if m.tie_count:  # last: the tied slaves' whole force, contact and constraints included, to their segments
             wp.launch(tied_force_transfer, m.tie_count, inputs=[m.tie_slave, m.tie_seg, m.tie_w, m.tie_rot, m.tie_d0, s.x],
                       outputs=[s.f, s.moment, s.f_press], device=m.device)
@@ -391,10 +468,11 @@ class ExplicitSolver:
                             block_dim=WALL_BLOCK, device=m.device)
 
     def step(self, s: State) -> None:
-        """One cycle, in place: forces at t, dt, a = F/m, v at t+dt/2, x at t+dt."""
-        self.element_forces(s)
-        self.contact_forces(s)
-        self.constraint_forces(s)
+        """One cycle, in place: forces at t, dt, a = F/m, v at t+dt/2, x at t+dt. The force
+        sources run as concurrent branches on a GPU (_force_tasks), in this order on the CPU."""
+        self._clear_forces(s)
+        self._run_tasks(s, self._force_tasks)
+        self._tie_transfer(s)  # last: the tied slaves' whole force to their segments
         self.time_step(s)
         self.rigid_bodies(s)
         self.node_update(s)
