@@ -154,6 +154,7 @@ class ExplicitSolver:
         self._orders = []
         self._overflowed = []
         self._fields = {}  # (id(State), interface): (that State, its ContactFields)
+        self._snapshots = {}  # id(State): (that State, (solid, shell) failure flags at the cycle's start)
         self.contact_candidate_limit = CONTACT_CANDIDATES
         self.contact_rebuild_cycles = int(model.controls.contact_rebuild_cycles) or CONTACT_REBUILD_CYCLES  # NSBCS
         if self.contact_rebuild_cycles < 1:
@@ -192,40 +193,33 @@ class ExplicitSolver:
         self._events = [wp.Event(dev) for _ in self._force_tasks] if self.concurrent else []
 
     def _force_sources(self) -> list:
-        """The cycle's force sources present in the model, as (name, stage, the sources whose
-        results it reads): each only adds to f / moment / fc (atomics) and writes its own
-        history, so they may run at once. Contact and pressure read this cycle's failure flags of
-        the shells and solids (a failed element's segments carry nothing), so they follow those.
-        On the CPU, and with concurrent=False, they run in this order."""
+        """The cycle's force sources present in the model: each reads the State as the cycle
+        starts (contact and pressure the failure flags' copy, _failed_at_start), only adds to f /
+        moment / fc (atomics) and writes its own history, so they may run at once. On the CPU, and
+        with concurrent=False, they run in this order."""
         m = self.model
-        tasks = [("hexes", self._hex_forces, (), m.hex_count),
-                 ("discrete", self._discrete_forces, (), m.discrete_count),
-                 ("shells", self._shell_forces, (), m.shell_count),
-                 ("pressure", self._pressure_forces, ("shells",), m.pr_shells.shape[0]),
-                 ("beams", self._beam_forces, (), m.beam_count),
-                 ("contact", self._contact_interfaces, ("hexes", "shells"), len(m.contacts)),
-                 ("constraints", self._penalty_constraints, (), m.joint_pair_count + m.weld_count + m.tpen_count)]
-        names = {t[0] for t in tasks if t[3]}
-        return [(name, fn, tuple(d for d in deps if d in names)) for name, fn, deps, n in tasks if n]
+        tasks = [(self._hex_forces, m.hex_count), (self._discrete_forces, m.discrete_count),
+                 (self._shell_forces, m.shell_count), (self._pressure_forces, m.pr_shells.shape[0]),
+                 (self._beam_forces, m.beam_count), (self._contact_interfaces, len(m.contacts)),
+                 (self._penalty_constraints, m.joint_pair_count + m.weld_count + m.tpen_count),
+                 (self._rigid_body_loads, m.rigid_count and m.joint_stiffness_count)]
+        return [fn for fn, n in tasks if n]
 
     def _run_tasks(self, s: State, tasks: list) -> None:
-        """Run stages (name, fn, dependencies): on a GPU each on a stream of its own, forked from
-        and joined back to the device's current stream (branches of a graph being captured),
-        after the tasks it depends on; otherwise one after another."""
+        """Run independent stages: on a GPU each on a stream of its own, forked from and joined
+        back to the device's current stream (branches of a graph being captured); otherwise one
+        after another."""
         if not self.concurrent:
-            for _, fn, _ in tasks:
+            for fn in tasks:
                 fn(s)
             return
         main = wp.get_stream(self.model.device)
-        done = {}
-        for (name, fn, deps), st, ev in zip(tasks, self._streams, self._events):
+        for fn, st, ev in zip(tasks, self._streams, self._events):
             st.wait_stream(main)
-            for d in deps:
-                st.wait_event(done[d])
             with wp.ScopedStream(st, sync_enter=False):
                 fn(s)
-            done[name] = st.record_event(ev)
-        for ev in done.values():
+            st.record_event(ev)
+        for ev in self._events[:len(tasks)]:
             main.wait_event(ev)
 
     # ------------------------------------------------------------------ stages
@@ -237,13 +231,33 @@ class ExplicitSolver:
 
     def _clear_forces(self, s: State, contact: bool = True) -> None:
         """The cycle's force accumulators to zero (and, with contact, the contact / penalty-tie
-        force fc)."""
+        force fc); the failure flags as the cycle starts copied for contact and pressure."""
         m = self.model
         s.f.zero_()
         if m.has_rotations:
             s.moment.zero_()
         if contact and (m.contacts or m.tpen_count):
             s.fc.zero_()
+        self._snapshot_failures(s)
+
+    def _failed_at_start(self, s: State):
+        """(solid, shell) failure flags of State s as its cycle starts: contact and pressure read
+        these, not the element kernels' own, so that they need not wait for this cycle's element
+        updates (an element that fails drops out of contact and pressure from the next cycle on,
+        as LS-DYNA removes eroded segments after the cycle). Allocated at first use, outside any
+        capture (advance() asks before capturing)."""
+        owner, snap = self._snapshots.get(id(s), (None, None))
+        if owner is not s:
+            snap = (wp.zeros_like(s.failed), wp.zeros_like(s.sh_failed))
+            self._snapshots[id(s)] = (s, snap)
+        return snap
+
+    def _snapshot_failures(self, s: State) -> None:
+        m = self.model
+        if m.contacts or m.pr_shells.shape[0]:
+            for snap, flags in zip(self._failed_at_start(s), (s.failed, s.sh_failed)):
+                if flags.shape[0]:
+                    wp.copy(snap, flags)
 
     def _hex_forces(self, s: State) -> None:
         m = self.model
@@ -297,7 +311,7 @@ class ExplicitSolver:
         if m.pr_shells.shape[0]:
             s.f_press.zero_()
             wp.launch(segment_pressure_forces, m.pr_shells.shape[0],
-                      inputs=[m.pr_nodes, m.pr_shells, s.sh_failed, m.pr_curve, m.pr_scale, m.curves, s.x, s.time],
+                      inputs=[m.pr_nodes, m.pr_shells, self._failed_at_start(s)[1], m.pr_curve, m.pr_scale, m.curves, s.x, s.time],
                       outputs=[s.f_press], device=m.device)
 
     def _beam_forces(self, s: State) -> None:
@@ -349,6 +363,7 @@ class ExplicitSolver:
         """Penalty contact forces of every interface (added to f and to the contact array fc)."""
         if self.model.contacts:
             s.fc.zero_()
+            self._snapshot_failures(s)
             self._contact_interfaces(s)
 
     def _contact_interfaces(self, s: State) -> None:
@@ -368,7 +383,8 @@ class ExplicitSolver:
         if owner is not s:
             m = self.model
             cf = ContactFields()
-            cf.hex_failed, cf.sh_failed, cf.mass, cf.bc_mask = s.failed, s.sh_failed, m.mass, m.bc_mask
+            cf.hex_failed, cf.sh_failed = self._failed_at_start(s)
+            cf.mass, cf.bc_mask = m.mass, m.bc_mask
             cf.x, cf.v, cf.dt, cf.f, cf.fc = s.x, s.v, s.dt, s.f, s.fc
             cf.slave_force, cf.init_pen = s.contact_force[k], s.contact_init_pen[k]
             self._fields[key] = (s, cf)
@@ -419,6 +435,11 @@ class ExplicitSolver:
     def rigid_bodies(self, s: State) -> None:
         """Rigid bodies: gather nodal forces per body, integrate the 6-DOF motion (before the node
         update, which places the bodies' nodes)."""
+        self._rigid_body_loads(s)
+        self._rigid_body_motion(s)
+
+    def _rigid_body_loads(self, s: State) -> None:
+        """The rigid bodies' joint-stiffness torques, from their motion as the cycle starts."""
         m = self.model
         if not m.rigid_count:
             return
@@ -428,6 +449,13 @@ class ExplicitSolver:
             wp.launch(joint_stiffness_torques, m.joint_stiffness_count,
                       inputs=[c["js_bodies"], c["js_axis"], c["js_coef"], s.rb_quat, s.rb_omega],
                       outputs=[s.rb_extra_t, s.js_angle], device=m.device)
+
+    def _rigid_body_motion(self, s: State) -> None:
+        """Rigid-wall penalty forces (RWPNAL > 0: on this cycle's dt), then the nodal forces
+        gathered per body and the 6-DOF motion integrated."""
+        m = self.model
+        if not m.rigid_count:
+            return
         if m.rw_pen_nodes.shape[0]:  # RWPNAL > 0: rigid-body nodes inside rigid walls
             wp.launch(rigid_wall_penalty_forces, m.rw_pen_nodes.shape[0],
                       inputs=[m.walls, s.wall_disp, s.wall_vel, m.rw_pen_nodes, m.wall_mask, m.mass, s.x, s.v, s.dt,
@@ -474,7 +502,9 @@ class ExplicitSolver:
         self._run_tasks(s, self._force_tasks)
         self._tie_transfer(s)  # last: the tied slaves' whole force to their segments
         self.time_step(s)
-        self.rigid_bodies(s)
+        if self._rigid_body_loads not in self._force_tasks:
+            self._rigid_body_loads(s)  # (zeroes the extra torques)
+        self._rigid_body_motion(s)
         self.node_update(s)
 
     # ------------------------------------------------------------------ many cycles
@@ -484,6 +514,7 @@ class ExplicitSolver:
         them in C++, the same results without the per-launch Python cost (~25% of a truck cycle). With contact the unit is a chunk: the broad-phase rebuild
         followed by up to contact_rebuild_cycles (NSBCS) cycles, the rebuild captured with its cycles."""
         dev = wp.get_device(self.model.device)
+        self._failed_at_start(s)  # (allocated here, not inside a capture)
         if use_graph is None:
             use_graph = True  # CUDA graphs on a GPU; Warp records and replays the launches in C++ on the CPU
         chunk = self.contact_rebuild_cycles if self.model.contacts else 1
