@@ -228,15 +228,16 @@ def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex",
     )
 
 
-def captured_equals_uncaptured(device: str, n_target: int = 20000, cycles: int = 300, build=None) -> float:
+def captured_equals_uncaptured(device: str, n_target: int = 20000, cycles: int = 300, build=None,
+                               concurrent: tuple = (True, False)) -> float:
     """Max relative difference of glstat energies between a captured run (its force sources
     concurrent on a GPU) and an uncaptured one with the sources one after another (a hex block,
     or ``build``: the tube checks the contact rebuild captured with its cycles, the truck every
-    source)."""
+    source; ``concurrent``: the two runs' settings)."""
     res = []
-    for graph in (True, False):
+    for graph, conc in zip((True, False), concurrent):
         model = (build or build_block)(n_target, device)
-        solver = wc.ExplicitSolver(model, concurrent=graph)
+        solver = wc.ExplicitSolver(model, concurrent=conc)
         s = model.state()
         solver.advance(s, cycles, use_graph=graph)
         e = energy_snapshot(model, s)
@@ -267,7 +268,9 @@ def main():
         if "tube" in a.kinds:
             print(f"  with contact (tube 5k): {captured_equals_uncaptured(dev, 5000, 300, build_tube):.2e}")
         if "truck" in a.kinds:
-            print(f"  the truck (20k elements): {captured_equals_uncaptured(dev, 20000, 300, build_truck):.2e}")
+            print(f"  the truck (20k elements): {captured_equals_uncaptured(dev, 20000, 300, build_truck):.2e}; "
+                  f"both serial {captured_equals_uncaptured(dev, 20000, 300, build_truck, (False, False)):.2e}; "
+                  f"both concurrent {captured_equals_uncaptured(dev, 20000, 300, build_truck, (True, True)):.2e}")
     print("stage columns: device us per cycle of each stage captured alone (broad = rebuild / NSBCS)")
     print(f"{'kind':>7} {'elements':>9} {'nodes':>9} {'us/cycle':>9} {'elem-cyc/s':>11} {'elem':>6} {'cont':>6} {'broad':>6} {'dt':>5} {'node':>6} {'cons':>5} {'mem MB':>7} {'floor us':>8} {'x floor':>7}")
     paths = {"fused": [False], "split": [True], "both": [False, True]}[a.shells]
