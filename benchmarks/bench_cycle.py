@@ -190,6 +190,30 @@ def kernel_profile(solver, s, cycles: int) -> list:
     return sorted(((n, t, k / cycles) for n, (t, k) in tot.items()), key=lambda e: -e[1])
 
 
+def branch_times(solver, s, reps: int = 20) -> list:
+    """CUDA, concurrent solver: when each force source's branch ends [us after the cycle starts],
+    and the whole cycle, from timing events captured with one cycle (mean of ``reps`` replays;
+    the broad phase not included)."""
+    dev = wp.get_device(solver.model.device)
+    if not (dev.is_cuda and solver.concurrent):
+        return []
+    names = [fn.__name__.strip("_") for fn in solver._force_tasks] + ["cycle"]
+    plain = solver._events
+    solver._events = [wp.Event(dev, enable_timing=True) for _ in solver._force_tasks]
+    t0, t1 = wp.Event(dev, enable_timing=True), wp.Event(dev, enable_timing=True)
+    with wp.ScopedCapture(device=dev) as cap:
+        wp.record_event(t0)
+        solver.step(s)
+        wp.record_event(t1)
+    tot = np.zeros(len(names))
+    for _ in range(reps):
+        wp.capture_launch(cap.graph)
+        wp.synchronize_device(dev)
+        tot += [wp.get_event_elapsed_time(t0, e) for e in solver._events + [t1]]
+    solver._events = plain
+    return list(zip(names, 1e3 * tot / reps))
+
+
 def state_bytes(model, s) -> int:
     tot = 0
     for obj in (model, s):
@@ -218,13 +242,14 @@ def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex",
     us = 1e6 * (time.perf_counter() - t0) / cycles
     st = time_stages(solver, s, device, max(cycles // 10, 5))
     prof = kernel_profile(solver, s, max(cycles // 10, 5)) if kernels and cuda else []
+    branches = branch_times(solver, s) if kernels else []
     floor_bytes = BYTES_PER_HEX * model.hex_count + BYTES_PER_NODE * model.node_count
     floor_bytes += BYTES_PER_SHELL * model.shell_count + (BYTES_PER_ROT_NODE * model.node_count if model.has_rotations else 0)
     floor_us = 1e6 * floor_bytes / bw if bw > 0 else float("nan")
     return dict(
         elements=model.element_count, nodes=model.node_count, us=us, ecps=model.element_count / (us * 1e-6),
         stages=st, mem=state_bytes(model, s), floor=floor_us, dt=float(s.dt.numpy()[1]),
-        overflow=int(solver.contact_overflow.numpy().sum()), kernels=prof,
+        overflow=int(solver.contact_overflow.numpy().sum()), kernels=prof, branches=branches,
     )
 
 
@@ -285,6 +310,9 @@ def main():
                   f"{st.get('contact', 0.0):6.1f} {st.get('broad', 0.0):6.1f} {st['time_step']:5.1f} {st['nodes']:6.1f} "
                   f"{st.get('constraints', 0.0):5.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}"
                   f"   (dt {1e3 * r['dt']:.3g} us, contact overflow {r['overflow']})", flush=True)
+            if r["branches"]:
+                print("      branches end at (us into the cycle, captured): "
+                      + ", ".join(f"{name} {t:.1f}" for name, t in r["branches"]))
             for name, t, k in r["kernels"]:
                 print(f"      {name:<34} {t:8.2f} us/cycle  {k:5.2f} launches/cycle")
 
