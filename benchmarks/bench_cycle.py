@@ -191,27 +191,37 @@ def kernel_profile(solver, s, cycles: int) -> list:
 
 
 def branch_times(solver, s, reps: int = 20) -> list:
-    """CUDA, concurrent solver: when each force source's branch ends [us after the cycle starts],
-    and the whole cycle, from timing events captured with one cycle (mean of ``reps`` replays;
-    the broad phase not included)."""
+    """CUDA, concurrent solver: when the force sources fork and when each one's branch ends [us
+    after the cycle starts], and the whole cycle, from timing events captured with one cycle
+    (mean of ``reps`` replays; the broad phase not included); for the sources in the solver's
+    order, reversed, and the latency-bound small ones first. Returns (order, [(name, us)])."""
     dev = wp.get_device(solver.model.device)
     if not (dev.is_cuda and solver.concurrent):
         return []
-    names = [fn.__name__.strip("_") for fn in solver._force_tasks] + ["cycle"]
+    tasks = list(solver._force_tasks)
+    big = [solver._shell_forces, solver._contact_interfaces]
+    orders = {"as built": tasks, "reversed": tasks[::-1],
+              "small first": [t for t in tasks if t not in big] + [t for t in big if t in tasks]}
     plain = solver._events
-    solver._events = [wp.Event(dev, enable_timing=True) for _ in solver._force_tasks]
-    t0, t1 = wp.Event(dev, enable_timing=True), wp.Event(dev, enable_timing=True)
-    with wp.ScopedCapture(device=dev) as cap:
-        wp.record_event(t0)
-        solver.step(s)
-        wp.record_event(t1)
-    tot = np.zeros(len(names))
-    for _ in range(reps):
-        wp.capture_launch(cap.graph)
-        wp.synchronize_device(dev)
-        tot += [wp.get_event_elapsed_time(t0, e) for e in solver._events + [t1]]
-    solver._events = plain
-    return list(zip(names, 1e3 * tot / reps))
+    out = []
+    for label, order in orders.items():
+        solver._force_tasks = order
+        solver._events = [wp.Event(dev, enable_timing=True) for _ in order]
+        solver._fork_event = wp.Event(dev, enable_timing=True)
+        t0, t1 = wp.Event(dev, enable_timing=True), wp.Event(dev, enable_timing=True)
+        with wp.ScopedCapture(device=dev) as cap:
+            wp.record_event(t0)
+            solver.step(s)
+            wp.record_event(t1)
+        names = ["fork"] + [fn.__name__.strip("_") for fn in order] + ["cycle"]
+        tot = np.zeros(len(names))
+        for _ in range(reps):
+            wp.capture_launch(cap.graph)
+            wp.synchronize_device(dev)
+            tot += [wp.get_event_elapsed_time(t0, e) for e in [solver._fork_event] + solver._events + [t1]]
+        out.append((label, list(zip(names, 1e3 * tot / reps))))
+    solver._force_tasks, solver._events, solver._fork_event = tasks, plain, None
+    return out
 
 
 def state_bytes(model, s) -> int:
@@ -310,9 +320,9 @@ def main():
                   f"{st.get('contact', 0.0):6.1f} {st.get('broad', 0.0):6.1f} {st['time_step']:5.1f} {st['nodes']:6.1f} "
                   f"{st.get('constraints', 0.0):5.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}"
                   f"   (dt {1e3 * r['dt']:.3g} us, contact overflow {r['overflow']})", flush=True)
-            if r["branches"]:
-                print("      branches end at (us into the cycle, captured): "
-                      + ", ".join(f"{name} {t:.1f}" for name, t in r["branches"]))
+            for label, ends in r["branches"]:
+                print(f"      branches ({label}) end at, us into the captured cycle: "
+                      + ", ".join(f"{name} {t:.1f}" for name, t in ends))
             for name, t, k in r["kernels"]:
                 print(f"      {name:<34} {t:8.2f} us/cycle  {k:5.2f} launches/cycle")
 

@@ -18,7 +18,7 @@ E, NU = 210.0, 0.3
 
 @wp.kernel
 def _update(law: int, mats: MaterialTable, curves: CurveTable, s_old: wp.array(dtype=vec6), de: wp.array(dtype=vec6),
-            ep: wp.array(dtype=float), back: wp.array(dtype=vec6), s_new: wp.array(dtype=vec6), ep_new: wp.array(dtype=float),
+            ep: wp.array(dtype=float), back: wp.array2d(dtype=float), s_new: wp.array(dtype=vec6), ep_new: wp.array(dtype=float),
             dz: wp.array(dtype=float)):
     i = wp.tid()
     s, e, fl, z = plane_stress_update(law, 0, mats, s_old[i], de[i], ep[i], curves, 1.0, back, i)
@@ -115,10 +115,11 @@ def _run(law, sigy, etan, curve, s_old, de, ep, back=None, beta=1.0):
     n = len(de)
     a = [wp.array(np.asarray(v, np.float32), dtype=vec6, device="cpu") for v in (s_old, de)]
     e = wp.array(np.asarray(ep, np.float32), dtype=float, device="cpu")
-    b = wp.array(np.zeros((n, 6), np.float32) if back is None else np.asarray(back, np.float32), dtype=vec6, device="cpu")
+    # the back stresses component-major (6, rows), as the shells keep them
+    b = wp.array(np.ascontiguousarray((np.zeros((n, 6)) if back is None else np.asarray(back)).T, np.float32), dtype=float, device="cpu")
     out = [wp.zeros(n, dtype=vec6, device="cpu"), wp.zeros(n, dtype=float, device="cpu"), wp.zeros(n, dtype=float, device="cpu")]
     wp.launch(_update, n, inputs=[law, mats, c, a[0], a[1], e, b], outputs=out, device="cpu")
-    return [o.numpy() for o in out] + [b.numpy()]
+    return [o.numpy() for o in out] + [b.numpy().T]
 
 
 def _cases(rng, n, sigy):

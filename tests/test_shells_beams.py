@@ -465,6 +465,26 @@ def test_beam_section_points_give_the_same_state_however_they_are_split_over_thr
             assert np.array_equal(a, other[k]), k
 
 
+def test_shell_point_rows_interleave_each_warp_of_shells_and_use_every_row():
+    """builder.shell_point_rows: every (shell, point) gets its own row and every row is used; in
+    each aligned window of 32 shells (a warp) with one point count, point k of those shells fills
+    consecutive rows (one coalesced access per point), for point counts changing mid-window."""
+    from warpcrash.builder import SHELL_POINT_GROUP as G, shell_point_rows
+
+    nips = np.array([5] * 40 + [3] * 7 + [1] * 3 + [5] * 70 + [2] * 5)
+    off, stride, shell = shell_point_rows(nips)
+    rows = np.concatenate([off[e] + np.arange(nips[e]) * stride[e] for e in range(len(nips))])
+    assert np.array_equal(np.sort(rows), np.arange(nips.sum()))  # a bijection onto 0 .. total - 1
+    assert np.array_equal(shell[rows], np.repeat(np.arange(len(nips)), nips))  # the inverse map
+    for w0 in range(0, len(nips), G):
+        e = np.arange(w0, min(w0 + G, len(nips)))
+        for n in np.unique(nips[e]):
+            run = e[nips[e] == n]
+            if np.all(np.diff(run) == 1):
+                for k in range(n):  # point k of the run's shells: consecutive rows
+                    assert np.array_equal(np.diff(off[run] + k * stride[run]), np.ones(len(run) - 1))
+
+
 def test_shell_stages_split_over_launches_give_the_same_state(monkeypatch):
     """Shells run one thread per shell through kinematics, integration points and resultants
     (shell_bt_forces), or in three launches (ExplicitSolver(shell_split=True): per shell, per point in

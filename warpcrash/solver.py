@@ -36,7 +36,7 @@ from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, Segm
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import (SHELL_BLOCK, SHELL_CPU_POINTS, ShellSections, shell_bt_forces, shell_point_stresses, shell_rates,
                                shell_resultant_forces, shell_section_kinematics)
-from .kernels.nodes import node_update
+from .kernels.nodes import cycle_start, node_update
 from .kernels.pressure import segment_pressure_forces
 from .kernels.rigid_body import RB_BLOCK, rigid_body_gather, rigid_body_update
 from .kernels.rigid_wall import WALL_BLOCK, moving_wall_update, rigid_wall_penalty_forces, wall_force_block_sum
@@ -155,6 +155,7 @@ class ExplicitSolver:
         self._overflowed = []
         self._fields = {}  # (id(State), interface): (that State, its ContactFields)
         self._snapshots = {}  # id(State): (that State, (solid, shell) failure flags at the cycle's start)
+        self._needs_flags = bool(model.contacts) or model.pr_shells.shape[0] > 0  # (contact and pressure read them)
         self.contact_candidate_limit = CONTACT_CANDIDATES
         self.contact_rebuild_cycles = int(model.controls.contact_rebuild_cycles) or CONTACT_REBUILD_CYCLES  # NSBCS
         if self.contact_rebuild_cycles < 1:
@@ -191,6 +192,7 @@ class ExplicitSolver:
         self.concurrent = bool(concurrent) and dev.is_cuda and len(self._force_tasks) > 1
         self._streams = [wp.Stream(dev) for _ in self._force_tasks] if self.concurrent else []
         self._events = [wp.Event(dev) for _ in self._force_tasks] if self.concurrent else []
+        self._fork_event = None
 
     def _force_sources(self) -> list:
         """The cycle's force sources present in the model: each reads the State as the cycle
@@ -214,6 +216,8 @@ class ExplicitSolver:
                 fn(s)
             return
         main = wp.get_stream(self.model.device)
+        if self._fork_event is not None:  # (benchmarks: a timing event at the fork)
+            main.record_event(self._fork_event)
         for fn, st, ev in zip(tasks, self._streams, self._events):
             st.wait_stream(main)
             with wp.ScopedStream(st, sync_enter=False):
@@ -231,14 +235,13 @@ class ExplicitSolver:
 
     def _clear_forces(self, s: State, contact: bool = True) -> None:
         """The cycle's force accumulators to zero (and, with contact, the contact / penalty-tie
-        force fc); the failure flags as the cycle starts copied for contact and pressure."""
+        force fc); the failure flags as the cycle starts copied for contact and pressure (one
+        launch)."""
         m = self.model
-        s.f.zero_()
-        if m.has_rotations:
-            s.moment.zero_()
-        if contact and (m.contacts or m.tpen_count):
-            s.fc.zero_()
-        self._snapshot_failures(s)
+        hf, sf = self._failed_at_start(s)
+        n = max(s.f.shape[0], s.moment.shape[0], s.failed.shape[0], s.sh_failed.shape[0])
+        wp.launch(cycle_start, n, inputs=[int(contact and bool(m.contacts or m.tpen_count)), int(self._needs_flags)],
+                  outputs=[s.f, s.moment, s.fc, s.failed, s.sh_failed, hf, sf], device=m.device)
 
     def _failed_at_start(self, s: State):
         """(solid, shell) failure flags of State s as its cycle starts: contact and pressure read
@@ -253,8 +256,7 @@ class ExplicitSolver:
         return snap
 
     def _snapshot_failures(self, s: State) -> None:
-        m = self.model
-        if m.contacts or m.pr_shells.shape[0]:
+        if self._needs_flags:
             for snap, flags in zip(self._failed_at_start(s), (s.failed, s.sh_failed)):
                 if flags.shape[0]:
                     wp.copy(snap, flags)
@@ -365,6 +367,10 @@ class ExplicitSolver:
             s.fc.zero_()
             self._snapshot_failures(s)
             self._contact_interfaces(s)
+
+    def _rebuild_and_contact(self, s: State) -> None:
+        self.rebuild_contact(s)
+        self._contact_interfaces(s)
 
     def _contact_interfaces(self, s: State) -> None:
         m = self.model
@@ -495,11 +501,16 @@ class ExplicitSolver:
                             outputs=[s.wall_disp, s.wall_vel, s.wall_work, s.wall_pending, s.wall_ke],
                             block_dim=WALL_BLOCK, device=m.device)
 
-    def step(self, s: State) -> None:
+    def step(self, s: State, rebuild_contact: bool = False) -> None:
         """One cycle, in place: forces at t, dt, a = F/m, v at t+dt/2, x at t+dt. The force
-        sources run as concurrent branches on a GPU (_force_tasks), in this order on the CPU."""
+        sources run as concurrent branches on a GPU (_force_tasks), in this order on the CPU.
+        rebuild_contact: the broad phase first, in the contact's branch (it reads x, v and dt as
+        the cycle starts, which no force source changes), so that it runs beside the elements."""
         self._clear_forces(s)
-        self._run_tasks(s, self._force_tasks)
+        tasks = self._force_tasks
+        if rebuild_contact and self.model.contacts:
+            tasks = [self._rebuild_and_contact if fn == self._contact_interfaces else fn for fn in tasks]
+        self._run_tasks(s, tasks)
         self._tie_transfer(s)  # last: the tied slaves' whole force to their segments
         self.time_step(s)
         if self._rigid_body_loads not in self._force_tasks:
@@ -529,10 +540,8 @@ class ExplicitSolver:
             self._run_block(s, 1, rest, use_graph, dev)
 
     def _chunk(self, s: State, cycles: int) -> None:
-        if self.model.contacts:
-            self.rebuild_contact(s)
-        for _ in range(cycles):
-            self.step(s)
+        for c in range(cycles):
+            self.step(s, rebuild_contact=c == 0)
 
     def _run_block(self, s: State, chunks: int, cycles: int, use_graph: bool, dev) -> None:
         """``chunks`` chunks of ``cycles`` cycles, replayed from a graph captured at first use."""

@@ -11,6 +11,26 @@ from .rigid_wall import WallTable, wall_constrained_velocity
 wp.set_module_options({"enable_backward": False})
 
 
+@wp.kernel
+def cycle_start(clear_fc: int, copy_flags: int, f: wp.array(dtype=wp.vec3), moment: wp.array(dtype=wp.vec3),
+                fc: wp.array(dtype=wp.vec3), hex_failed: wp.array(dtype=int), sh_failed: wp.array(dtype=int),
+                hex_failed_at_start: wp.array(dtype=int), sh_failed_at_start: wp.array(dtype=int)):
+    """One launch before a cycle's force sources: f, moment (and with clear_fc the contact force
+    fc) to zero, and (copy_flags) the solids' and shells' failure flags copied as the cycle starts."""
+    i = wp.tid()
+    if i < f.shape[0]:
+        f[i] = wp.vec3()
+    if i < moment.shape[0]:
+        moment[i] = wp.vec3()
+    if clear_fc != 0 and i < fc.shape[0]:
+        fc[i] = wp.vec3()
+    if copy_flags != 0:
+        if i < hex_failed.shape[0]:
+            hex_failed_at_start[i] = hex_failed[i]
+        if i < sh_failed.shape[0]:
+            sh_failed_at_start[i] = sh_failed[i]
+
+
 @wp.func
 def accumulate_contact_work(f_contact: wp.array(dtype=wp.vec3), contact_work: wp.array(dtype=wp.float64),
                             contact_pending: wp.array(dtype=wp.float64), i: int, dx_back: wp.vec3d, dx_ahead: wp.vec3d):
