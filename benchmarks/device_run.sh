@@ -5,6 +5,7 @@
 #   bench   benchmarks/bench_cycle.py hex/shell 10k..2M and the tube with contact
 #   fine    the tube crush with a 1.25 mm mesh (mesh convergence, too slow for the CPU)
 #   gtests  the rigid-body, capture and contact tests on cuda:0 (tiled reductions, broad-phase replay)
+#   ctests  the capture and contact tests on cuda:0 (graphs, concurrent branches, the broad phase in a branch)
 #   truck   bench_cycle.py, the fine truck (h 18 mm), per-kernel times (shells fused and split: SHELLS=both;
 #           force sources concurrent and one after another: CONC=both)
 #   shell   bench_cycle.py, the 1M-shell plate, per-kernel times
@@ -49,6 +50,8 @@ for st in "$@"; do
     fine)   timeout 500 python3 benchmarks/gpu_checks.py --device cuda --h 1.25 --repeat-end 0.5 ;;
     gtests) WARPCRASH_TEST_DEVICE=cuda:0 timeout ${T_gtests:-200} python3 -m pytest -q -p no:cacheprovider \
               tests/test_rigid.py tests/test_capture.py tests/test_contact.py ;;
+    ctests) WARPCRASH_TEST_DEVICE=cuda:0 timeout ${T_ctests:-200} python3 -m pytest -q -p no:cacheprovider \
+              tests/test_capture.py tests/test_contact.py -k "not deck" ;;
     truck)  timeout ${T_truck:-300} python3 benchmarks/bench_cycle.py --kinds truck --sizes 166783 --kernels --shells ${SHELLS:-both} --concurrent ${CONC:-both} ;;
     shell)  timeout ${T_shell:-200} python3 benchmarks/bench_cycle.py --kinds shell --sizes 1000000 --kernels --shells ${SHELLS:-both} ;;
     tube200) timeout ${T_tube200:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --kernels --shells ${SHELLS:-both} --concurrent ${CONC:-both} ;;
