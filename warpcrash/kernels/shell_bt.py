@@ -37,7 +37,10 @@ from .materials import (
 wp.set_module_options({"enable_backward": False})
 
 SHELL_BLOCK = 128  # threads per block of shell_bt_forces (sessions 5-8: 128 beat 256 by 7% at 163
-# registers per thread; 120 since session 11, not yet re-timed)
+# registers per thread; session 19: 128 and 64 the same, 256 40% slower at 142 registers)
+SHELL_MAX_REGISTERS = 128  # shell_bt_forces' register cap: 4 blocks of 128 per SM instead of 3 (142
+# registers uncapped); session 19, H100, 1M shells: 347 against 402 us, with the coalesced point rows
+# (before them the same cap spilled and lost 4%)
 SHELL_CPU_POINTS = 64  # integration points per thread of shell_point_stresses on the CPU (1 on a GPU)
 vec4 = wp.vec4
 vec5 = wp.types.vector(5, wp.float32)
@@ -429,7 +432,7 @@ def shell_element_update(
         sh_failed[e] = 1
 
 
-@wp.kernel
+@wp.kernel(cuda_max_registers=SHELL_MAX_REGISTERS)
 def shell_bt_forces(
     sh: ShellSections,
     mats: MaterialTable,
