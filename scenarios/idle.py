@@ -4,8 +4,8 @@ edge and the flatbed above the rear axle, written to nodout; energies to glstat.
 
 Status (coarse mesh, no self contact): energy ratio 0.994-1.000 over 1.5 s; the flatbed points sink
 17-37 mm in a weakly damped ~1 Hz pitch (docs/TRUCK.md, Findings; tests/test_truck.py runs the 1.5 s mass-scaled, with `dt2ms`).
-Fine mesh (WARPCRASH_TRUCK_H=18, self contact, 1.5 s in 176 s on an H100, session 18): energy ratio
-0.9975-1.0000, sliding energy under 40 J, the flatbed points sink 31.1 and 17.1 mm (docs/TRUCK.md).
+Fine mesh (WARPCRASH_TRUCK_H=18, self contact, 1.5 s in 176 s on an H100, session 18; 118 s in session 19): energy
+ratio 0.9975-1.0000, sliding energy under 40 J, the flatbed points sink 31.1 and 17.1-17.3 mm (docs/TRUCK.md).
 Run: ``warpcrash run scenarios/idle.py`` (coarse mesh; ``H`` sets the element size).
 """
 from __future__ import annotations
