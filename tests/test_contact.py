@@ -432,7 +432,8 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
     as a graph, the nodes are moved (one plate 7 mm sideways, out of the first bounding box, all jittered 0.5 mm) and the graph
     replayed: the lists must be those of the moved nodes. (A graph of several wp.HashGrid builds
     gave every grid the last one's descriptor on CUDA: this test, run on a GPU, catches that.)
-    Both times the narrow phase's order must be the slave nodes stably sorted by candidate count.
+    Both times the narrow phase's order must be the slave nodes stably sorted by candidate count,
+    most first.
     The first build has no dt yet: every segment has its largest reach (half diagonal hd +
     thickness offset + hd of motion margin). For the replay one node moves at 50 mm/ms and
     dt = 1e-3 ms, so the margin is 4 x 10 cycles x dt x 50 = 2 mm: the 2 mm segments keep their
@@ -480,7 +481,7 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
             assert set(np.nonzero(must[i])[0]) <= set(got) <= set(np.nonzero(allowed[i])[0]), f"slave {i}"
         # the narrow phase's thread order: the slave nodes sorted by count, mesh order among equals
         order = solver._orders[0][1].numpy()[:len(slave)]
-        assert len(np.unique(cn)) > 3 and np.array_equal(order, np.argsort(cn, kind="stable"))
+        assert len(np.unique(cn)) > 3 and np.array_equal(order, np.argsort(-cn, kind="stable"))
 
     solver.rebuild_contact(state)
     check(x0, reach)

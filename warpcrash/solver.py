@@ -26,7 +26,7 @@ import numpy as np
 import warp as wp
 
 from .errors import InputError
-from .kernels.beam import BEAM_CPU_POINTS, BeamSections, beam_resultant_forces, beam_section_kinematics, beam_section_stress
+from .kernels.beam import BEAM_BLOCK, BEAM_CPU_POINTS, BeamSections, beam_resultant_forces, beam_section_kinematics, beam_section_stress
 from .kernels.common import vec6
 from .kernels.constraints import (joint_pair_forces, joint_stiffness_torques, spotweld_forces, tied_force_transfer,
                                  tied_offset_forces, tied_slave_motion)
@@ -327,9 +327,9 @@ class ExplicitSolver:
             wp.launch(beam_section_stress, (m.bm_sp_count + per - 1) // per,
                       inputs=[b, m.mats, m.curves, s.dt, s.bm_failed, rates, per],
                       outputs=[s.bm_stress, s.bm_eps_p, s.bm_back, work], device=m.device)
-            wp.launch(beam_resultant_forces, m.beam_count,
-                      inputs=[b, m.mats, s.x, s.dt, rates, lm, s.bm_e2, s.bm_stress, s.bm_eps_p, work],
-                      outputs=[s.bm_torque, s.bm_ie, s.bm_failed, s.f, s.moment], device=m.device)
+            wp.launch_tiled(beam_resultant_forces, dim=[m.beam_count],
+                            inputs=[b, m.mats, s.x, s.dt, rates, lm, s.bm_e2, s.bm_stress, s.bm_eps_p, work],
+                            outputs=[s.bm_torque, s.bm_ie, s.bm_failed, s.f, s.moment], block_dim=BEAM_BLOCK, device=m.device)
 
     def rebuild_contact(self, s: State) -> None:
         """Broad phase (every contact_rebuild_cycles = NSBCS cycles): the segments sorted into their size
@@ -358,8 +358,8 @@ class ExplicitSolver:
             # warps' lane-iterations were 2.35x the candidates in mesh order)
             keys, order = self._orders[k]
             n_sl = cs.slave_nodes.shape[0]
-            wp.launch(candidate_order_keys, n_sl, inputs=[count], outputs=[keys, order], device=m.device)
-            wp.utils.radix_sort_pairs(keys, order, n_sl, end_bit=max(int(cand.shape[1] + 1).bit_length(), 1))
+            wp.launch(candidate_order_keys, n_sl, inputs=[count, int(cand.shape[1])], outputs=[keys, order], device=m.device)
+            wp.utils.radix_sort_pairs(keys, order, n_sl, end_bit=max(int(cand.shape[1] + 2).bit_length(), 1))
 
     def contact_forces(self, s: State) -> None:
         """Penalty contact forces of every interface (added to f and to the contact array fc)."""

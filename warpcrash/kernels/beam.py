@@ -16,7 +16,7 @@ a fixed order, nodal forces and moments).
 """
 import warp as wp
 
-from .common import BIG_DT, CurveTable, vec6
+from .common import BIG_DT, CurveTable, vec6, vec8
 from .materials import (
     LAW_PIECEWISE_LINEAR_PLASTICITY,
     LAW_PLASTIC_KINEMATIC,
@@ -33,6 +33,8 @@ from .materials import (
 )
 
 wp.set_module_options({"enable_backward": False})
+
+BEAM_BLOCK = 32  # lanes of beam_resultant_forces' block per beam (48-72 section points: 2-3 each)
 
 BEAM_CPU_POINTS = 64  # section points per thread of beam_section_stress on the CPU (1 on a GPU)
 
@@ -251,6 +253,19 @@ def beam_section_stress(
                 beam_point_stress(b, mats, curves, h, r, kappa, m, row0 + p, p, bm_stress, bm_eps_p, bm_back, point_work)
 
 
+@wp.func
+def beam_point_resultants(b: BeamSections, row: int, sn: wp.vec3, eps_p: float, work: float, fail: float):
+    # one section point's share (section row `row`): (N, My, Mz, Vy, Vz) += w (sigma, z sigma,
+    # -y sigma, tau_xy, tau_xz), its work, and 1 if it reached the failure strain
+    y = b.sec_y[row]
+    z = b.sec_z[row]
+    wt = b.sec_w[row]
+    failed = float(0.0)
+    if fail > 0.0 and eps_p >= fail:
+        failed = 1.0
+    return vec8(wt * sn[0], wt * z * sn[0], -wt * y * sn[0], wt * sn[1], wt * sn[2], work, failed, 0.0)
+
+
 @wp.kernel
 def beam_resultant_forces(
     b: BeamSections,
@@ -271,9 +286,11 @@ def beam_resultant_forces(
     f: wp.array(dtype=wp.vec3),
     moment: wp.array(dtype=wp.vec3),
 ):
-    """Section resultants N, V, M over the points in row order, T = T + G J twist dt; nodal forces
-    and moments from the power L (N eps0 + My kappa_y + Mz kappa_z + T twist + Vy gamma_xy + Vz gamma_xz)."""
-    e = wp.tid()
+    """Section resultants N, V, M over the points, T = T + G J twist dt; nodal forces and moments
+    from the power L (N eps0 + My kappa_y + Mz kappa_z + T twist + Vy gamma_xy + Vz gamma_xz).
+    launch_tiled, a block per beam: lane j sums points j, j + block_dim, ... and a tile sum adds
+    the lanes (a fixed order per block size; block_dim 1 on the CPU: the points in row order)."""
+    e, lane = wp.tid()
     if not beam_is_active(b, mats, bm_failed, e):
         return
     h = dt[1]
@@ -281,27 +298,22 @@ def beam_resultant_forces(
     m = b.part_mat[part]
     s0 = b.part_sp_start[part]
     off = b.sp_offset[e]
-    N = float(0.0)
-    My = float(0.0)
-    Mz = float(0.0)
-    Vy = float(0.0)
-    Vz = float(0.0)
-    dE = float(0.0)
     fail = mats.params[m, P_FAIL]
-    failed = int(0)
-    for k in range(b.part_sp_count[part]):
-        y = b.sec_y[s0 + k]
-        z = b.sec_z[s0 + k]
-        wt = b.sec_w[s0 + k]
-        sn = bm_stress[off + k]
-        if fail > 0.0 and bm_eps_p[off + k] >= fail:
-            failed = 1
-        N += wt * sn[0]
-        My += wt * z * sn[0]
-        Mz -= wt * y * sn[0]
-        Vy += wt * sn[1]
-        Vz += wt * sn[2]
-        dE += point_work[off + k]
+    acc = vec8()  # N, My, Mz, Vy, Vz, work, failed
+    k = lane
+    while k < b.part_sp_count[part]:
+        acc += beam_point_resultants(b, s0 + k, bm_stress[off + k], bm_eps_p[off + k], point_work[off + k], fail)
+        k += wp.block_dim()
+    acc = wp.tile_sum(wp.tile(acc, preserve_type=True))[0]
+    if lane != 0:
+        return
+    N = acc[0]
+    My = acc[1]
+    Mz = acc[2]
+    Vy = acc[3]
+    Vz = acc[4]
+    dE = acc[5]
+    failed = int(acc[6] > 0.0)
     twist = rates[e][5]
     G = shear_modulus(mats.params[m, P_E], mats.params[m, P_NU])
     T_old = bm_torque[e]

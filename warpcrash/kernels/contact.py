@@ -410,12 +410,13 @@ def contact_candidates(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.
 
 
 @wp.kernel
-def candidate_order_keys(cand_count: wp.array(dtype=int), keys: wp.array(dtype=int), order: wp.array(dtype=int)):
-    """Sort keys of the slave nodes by their candidate count (an overflowed node, -1, first), so that
-    the narrow phase's threads of one warp loop over about as many candidates (a radix sort of
-    these pairs, stable: nodes of one count stay in mesh order)."""
+def candidate_order_keys(cand_count: wp.array(dtype=int), limit: int, keys: wp.array(dtype=int), order: wp.array(dtype=int)):
+    """Sort keys of the slave nodes by their candidate count, most first (an overflowed node, -1,
+    last: the common kernel skips it), so that the narrow phase's threads of one warp loop over
+    about as many candidates and the longest warps start first instead of forming the launch's
+    tail (a radix sort of these pairs, stable: nodes of one count stay in mesh order)."""
     i = wp.tid()
-    keys[i] = cand_count[i] + 1
+    keys[i] = limit + 1 - cand_count[i]
     order[i] = i
 
 
