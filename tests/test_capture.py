@@ -50,3 +50,40 @@ def test_captured_run_equals_uncaptured(name, device):
             assert int(s.weld_failed.numpy()[0]) == 1  # the weld broke within the run
     assert np.abs(out[0]).max() > 0.0
     assert np.abs(out[0] - out[1]).max() <= 1e-6 * np.abs(out[0]).max()
+
+
+@pytest.mark.parametrize("name", ["contact", "rigid_joint", "joint_stiffness", "wall_weld_pressure"])
+def test_cycle_equals_its_stages_one_after_another(name, device):
+    """ExplicitSolver.step (the force sources as tasks: concurrent graph branches on a GPU; contact
+    and pressure reading the failure flags copied as the cycle starts; the broad phase inside the
+    contact's task; the joint-stiffness torques before dt) against the public stages called one
+    after another (rebuild_contact every NSBCS cycles, element_forces, contact_forces,
+    constraint_forces, time_step, rigid_bodies, node_update): the same state, bit for bit on the
+    CPU (the same launches in the same order), to 1e-6 of the energies on a GPU (the order of
+    atomic sums), through a weld failure and pressure, contact with friction, joints and bodies."""
+    build = {"contact": lambda: block_on_plate(mu=0.3, v0=2.0)[0], "rigid_joint": lambda: pendulum(5.0, 25.0),
+             "joint_stiffness": lambda: turning_body(50.0, k_stop=500.0, stop=0.02, w0=0.05),
+             "wall_weld_pressure": wall_weld_pressure}[name]
+    runs = []
+    for staged in (False, True):
+        m = build().finalize(device)
+        solver = wc.ExplicitSolver(m)
+        s = m.state()
+        for c in range(1500):
+            first = c % solver.contact_rebuild_cycles == 0
+            if not staged:
+                solver.step(s, rebuild_contact=first)
+                continue
+            if m.contacts and first:
+                solver.rebuild_contact(s)
+            for stage in (solver.element_forces, solver.contact_forces, solver.constraint_forces, solver.time_step,
+                          solver.rigid_bodies, solver.node_update):
+                stage(s)
+        e = energy_snapshot(m, s)
+        runs.append((np.array([e.kinetic, e.internal, e.sliding, e.total, e.external_work]), s.x.numpy(), s.v.numpy()))
+    (e0, x0, v0), (e1, x1, v1) = runs
+    assert np.abs(e0).max() > 0.0
+    if device == "cpu":
+        assert np.array_equal(x0, x1) and np.array_equal(v0, v1) and np.array_equal(e0, e1)
+    else:
+        assert np.abs(e0 - e1).max() <= 1e-6 * np.abs(e0).max()

@@ -255,11 +255,6 @@ class ExplicitSolver:
             self._snapshots[id(s)] = (s, snap)
         return snap
 
-    def _snapshot_failures(self, s: State) -> None:
-        if self._needs_flags:
-            for snap, flags in zip(self._failed_at_start(s), (s.failed, s.sh_failed)):
-                if flags.shape[0]:
-                    wp.copy(snap, flags)
 
     def _hex_forces(self, s: State) -> None:
         m = self.model
@@ -363,9 +358,8 @@ class ExplicitSolver:
 
     def contact_forces(self, s: State) -> None:
         """Penalty contact forces of every interface (added to f and to the contact array fc)."""
-        if self.model.contacts:
+        if self.model.contacts:  # (the failure flags as copied at the cycle's start by element_forces)
             s.fc.zero_()
-            self._snapshot_failures(s)
             self._contact_interfaces(s)
 
     def _rebuild_and_contact(self, s: State) -> None:
