@@ -224,6 +224,35 @@ def branch_times(solver, s, reps: int = 20) -> list:
     return out
 
 
+class ModuleLoads:
+    """Counts the module loads (a build, or a binary read from the kernel cache) inside a with
+    block: every launch asks its module for its executable, and anything but the loaded one coming
+    back means a (re)compilation or a reload. Uses Warp's Module.load (warp._src, 1.19)."""
+
+    def __enter__(self):
+        from warp._src.context import Module
+
+        self.count, self._orig = 0, Module.load
+        orig, outer = self._orig, self
+
+        def load(module, device, block_dim=None, *args, **kwargs):
+            dev = wp.get_device(device)
+            key = (dev.context, block_dim if block_dim is not None else module.options["block_dim"])
+            before = module.execs.get(key)
+            ex = orig(module, device, block_dim, *args, **kwargs)
+            outer.count += ex is not before
+            return ex
+
+        Module.load = load
+        return self
+
+    def __exit__(self, *exc):
+        from warp._src.context import Module
+
+        Module.load = self._orig
+        return False
+
+
 def state_bytes(model, s) -> int:
     tot = 0
     for obj in (model, s):
@@ -246,20 +275,21 @@ def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex",
         while float(s.time.numpy()[0]) < precrush:
             solver.advance(s, 2000)
     wp.synchronize_device(device)
-    t0 = time.perf_counter()
-    solver.advance(s, cycles)
-    wp.synchronize_device(device)
-    us = 1e6 * (time.perf_counter() - t0) / cycles
-    st = time_stages(solver, s, device, max(cycles // 10, 5))
-    prof = kernel_profile(solver, s, max(cycles // 10, 5)) if kernels and cuda else []
-    branches = branch_times(solver, s) if kernels else []
+    with ModuleLoads() as loads:  # after the warm-up nothing may compile or load again
+        t0 = time.perf_counter()
+        solver.advance(s, cycles)
+        wp.synchronize_device(device)
+        us = 1e6 * (time.perf_counter() - t0) / cycles
+        st = time_stages(solver, s, device, max(cycles // 10, 5))
+        prof = kernel_profile(solver, s, max(cycles // 10, 5)) if kernels and cuda else []
+        branches = branch_times(solver, s) if kernels else []
     floor_bytes = BYTES_PER_HEX * model.hex_count + BYTES_PER_NODE * model.node_count
     floor_bytes += BYTES_PER_SHELL * model.shell_count + (BYTES_PER_ROT_NODE * model.node_count if model.has_rotations else 0)
     floor_us = 1e6 * floor_bytes / bw if bw > 0 else float("nan")
     return dict(
         elements=model.element_count, nodes=model.node_count, us=us, ecps=model.element_count / (us * 1e-6),
         stages=st, mem=state_bytes(model, s), floor=floor_us, dt=float(s.dt.numpy()[1]),
-        overflow=int(solver.contact_overflow.numpy().sum()), kernels=prof, branches=branches,
+        overflow=int(solver.contact_overflow.numpy().sum()), kernels=prof, branches=branches, loads=loads.count,
     )
 
 
@@ -319,7 +349,7 @@ def main():
             print(f"{kind + ('/s' if split else '') + ('' if conc else '/1'):>7} {r['elements']:9d} {r['nodes']:9d} {r['us']:9.1f} {r['ecps']:11.3e} {st['elements']:6.1f} "
                   f"{st.get('contact', 0.0):6.1f} {st.get('broad', 0.0):6.1f} {st['time_step']:5.1f} {st['nodes']:6.1f} "
                   f"{st.get('constraints', 0.0):5.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}"
-                  f"   (dt {1e3 * r['dt']:.3g} us, contact overflow {r['overflow']})", flush=True)
+                  f"   (dt {1e3 * r['dt']:.3g} us, contact overflow {r['overflow']}, module loads after warm-up {r['loads']})", flush=True)
             for label, ends in r["branches"]:
                 print(f"      branches ({label}) end at, us into the captured cycle: "
                       + ", ".join(f"{name} {t:.1f}" for name, t in ends))
