@@ -255,7 +255,6 @@ class ExplicitSolver:
             self._snapshots[id(s)] = (s, snap)
         return snap
 
-
     def _hex_forces(self, s: State) -> None:
         m = self.model
         if m.hex_count:
@@ -516,8 +515,8 @@ class ExplicitSolver:
     def advance(self, s: State, cycles: int, use_graph: bool | None = None) -> None:
         """Run ``cycles`` cycles with no host synchronisation, as captured graphs (one per State and
         block size, replayed): CUDA graphs on a GPU; on the CPU Warp records the launches and replays
-        them in C++, the same results without the per-launch Python cost (~25% of a truck cycle). With contact the unit is a chunk: the broad-phase rebuild
-        followed by up to contact_rebuild_cycles (NSBCS) cycles, the rebuild captured with its cycles."""
+        them in C++, the same results without the per-launch Python cost (~25% of a truck cycle). With contact the unit is a chunk: up to contact_rebuild_cycles (NSBCS) cycles, the first
+        with the broad-phase rebuild (in its contact branch), the rebuild captured with its cycles."""
         dev = wp.get_device(self.model.device)
         self._failed_at_start(s)  # (allocated here, not inside a capture)
         if use_graph is None:
