@@ -433,6 +433,28 @@ def test_beam_offset_tie_keeps_angular_momentum():
     assert dev[True] < 1e-6 and dev[False] > 1e-3, dev
 
 
+def test_beam_offset_tie_books_its_rotational_spring_in_the_energy_balance():
+    """Free strips tied 3 mm apart by _BEAM_OFFSET, B's nodes spinning at (0.05, 0.02, 0) rad/ms:
+    the ties' rotational springs store and return energy. Their work on the nodes (trapezoidal,
+    as the translational springs' through fc) is glstat's sliding energy, so kinetic + internal +
+    sliding stays the initial kinetic energy within 1e-4 over 2.2 ms (float32 forces, float64
+    sums; 3.9e-6 measured). The springs' work reaches 1e-3 of it (9.6e-3 measured), so leaving it
+    out (as before) breaks the check."""
+    b, _, _, idb, _ = _strips(3.0, "beam")
+    b.set_initial_velocity(list(idb), (0.0, 0.0, 0.0), node_omega=(0.05, 0.02, 0.0))
+    model = b.finalize("cpu")
+    solver = wc.ExplicitSolver(model)
+    s = model.state()
+    e0 = energy_snapshot(model, s).kinetic
+    dev, rot = [], []
+    for _ in range(40):
+        solver.advance(s, 100)
+        e = energy_snapshot(model, s)
+        dev.append(abs(e.kinetic + e.internal + e.hourglass + e.sliding - e.external_work - e0) / e0)
+        rot.append(abs(float(s.tpen_rot_work.numpy().sum())) / e0)
+    assert max(dev) < 1e-4 and max(rot) > 1e-3, (max(dev), max(rot))
+
+
 def test_beam_offset_needs_rotational_degrees_of_freedom():
     """_BEAM_OFFSET holds rotations: onto a solid's face (nodes without rotational degrees of
     freedom) it is refused, naming the keyword and the node."""

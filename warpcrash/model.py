@@ -550,6 +550,8 @@ def _constraint_state_arrays(model) -> dict:
         weld_fs=wp.zeros(model.weld_count, dtype=float, device=d),
         js_angle=wp.zeros(model.joint_stiffness_count, dtype=float, device=d),
         tpen_theta=wp.zeros(model.tpen_count, dtype=wp.vec3, device=d),
+        tpen_moment=wp.zeros(model.tpen_count, dtype=wp.vec3, device=d),
+        tpen_rot_work=wp.zeros(model.tpen_count, dtype=wp.float64, device=d),
     )
 
 
@@ -604,6 +606,8 @@ class State:
     weld_fs: wp.array
     js_angle: wp.array
     tpen_theta: wp.array  # _BEAM_OFFSET ties: the slave's rotation relative to its segment [rad], vec3
+    tpen_moment: wp.array  # _BEAM_OFFSET ties: the rotational spring's moment on the slave, last cycle [kN mm]
+    tpen_rot_work: wp.array  # _BEAM_OFFSET ties: the rotational spring's work on the nodes [J] (float64; glstat sliding)
     f_press: wp.array  # nodal forces of the pressure loads [kN] (length 1 without)
     # *BOUNDARY_SPC reactions at t^n [kN, kN mm]: the force / moment the constraint applies to each
     # constrained node, written by node_update for those nodes only (length 1 without SPCs)

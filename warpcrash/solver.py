@@ -413,7 +413,7 @@ class ExplicitSolver:
             wp.launch(tied_offset_forces, m.tpen_count,
                       inputs=[m.tpen_slave, m.tpen_seg, m.tpen_w, m.tpen_d0, m.tpen_scale, m.tpen_meff, m.tpen_rot,
                               m.tpen_ieff, s.x, s.omega, s.dt],
-                      outputs=[s.f, s.fc, s.moment, s.tpen_theta], device=m.device)
+                      outputs=[s.f, s.fc, s.moment, s.tpen_theta, s.tpen_moment, s.tpen_rot_work], device=m.device)
 
     def _tie_transfer(self, s: State) -> None:
         m = self.model

@@ -115,7 +115,7 @@ def energy_snapshot(model: Model, s: State) -> EnergySnapshot:
         internal=float(part_ie.sum()),
         hourglass=float(part_hg.sum()),
         damping=float(s.damp_work.numpy().sum()),
-        sliding=-float(s.contact_work.numpy().sum()) if model.has_sliding else 0.0,
+        sliding=-(float(s.contact_work.numpy().sum()) + float(s.tpen_rot_work.numpy().sum())) if model.has_sliding else 0.0,
         external_work=float(s.ext_work.numpy().sum()) + wall_work + rb_work,
         eroded_internal=eroded,
         added_mass=float(model.added_mass_per_part.sum()),

@@ -290,7 +290,8 @@ def tied_offset_forces(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w
                        d0: wp.array(dtype=wp.vec3), scale: wp.array(dtype=float), meff: wp.array(dtype=float),
                        rot: wp.array(dtype=int), ieff: wp.array(dtype=float), x: wp.array(dtype=wp.vec3d),
                        omega: wp.array(dtype=wp.vec3), dt: wp.array(dtype=float), f: wp.array(dtype=wp.vec3),
-                       fc: wp.array(dtype=wp.vec3), moment: wp.array(dtype=wp.vec3), theta: wp.array(dtype=wp.vec3)):
+                       fc: wp.array(dtype=wp.vec3), moment: wp.array(dtype=wp.vec3), theta: wp.array(dtype=wp.vec3),
+                       rot_moment: wp.array(dtype=wp.vec3), rot_work: wp.array(dtype=wp.float64)):
     """*CONTACT_TIED_..._TO_SURFACE_OFFSET (penalty): the slave node is held at its initial offset
     from its segment point, g = x_s - (sum N_k x_k + R d0) (R the segment's corotational axes,
     d0 the offset in them at setup), by F = -k g, k = scale m* / dt^2 (as joints), on the slave and
@@ -300,7 +301,8 @@ def tied_offset_forces(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w
     exact transpose, the in-plane part's couple), so that F and its reaction form no couple and
     the spring stays conservative; and the relative rotation theta += (omega_s - sum N_k omega_k)
     dt is held by M = -k_r theta, k_r = scale I* / dt^2, on the slave and -N_k M on the segment's
-    nodes."""
+    nodes; their work on the nodes, W += (M^{n-1} + M^n) / 2 . (theta^n - theta^{n-1}) (trapezoidal
+    as fc's), goes to rot_work (glstat's sliding energy with the contacts')."""
     j = wp.tid()
     h = dt[1]
     if h <= 0.0:
@@ -322,9 +324,12 @@ def tied_offset_forces(slave: wp.array(dtype=int), seg: wp.array2d(dtype=int), w
         om = omega[s]
         for k in range(4):
             om = om - wj[k] * omega[seg[j, k]]
-        th = theta[j] + om * h
+        dth = om * h
+        th = theta[j] + dth
         theta[j] = th
         M = -(scale[j] * ieff[j] / (h * h)) * th
+        rot_work[j] = rot_work[j] + wp.float64(0.5 * wp.dot(rot_moment[j] + M, dth))
+        rot_moment[j] = M
         wp.atomic_add(moment, s, M)
         for k in range(4):
             if wj[k] != 0.0:
