@@ -1602,8 +1602,10 @@ class ModelBuilder:
 
         node_mass_dyn = node_mass  # the masses the cycle integrates (ties move slaves' to their segments)
         ties = tpen = None
+        # the segments ties and contacts act on, found once for both
+        selector = self._surface_selector(sh_nodes, sh_part, hex_nodes, hex_part, node_index) if (self.ties or self.contacts) else None
         if self.ties:
-            surface, all_faces, _, _ = self._surface_selector(sh_nodes, sh_part, hex_nodes, hex_part, node_index)
+            surface, all_faces, _, _ = selector
             node_mass_dyn = node_mass.copy()
             def part_nodes(pids, key):  # the nodes of the shells, solids and beams of parts pids
                 for p in pids:
@@ -1638,7 +1640,8 @@ class ModelBuilder:
                                  "its own) and would lose its load: load a node of its master segment, or tie it by the _OFFSET form")
         arr = lambda a, dt: wp.array(a, dtype=dt, device=d)  # noqa: E731
         contacts = self._contact_interfaces(d, node_ids, xyz, node_index, part_ids, part_index, hex_nodes, hex_part,
-                                            vol.numpy() if nh else np.zeros(0), sh_nodes, sh_part, sh_t, bm_nodes, bm_part)
+                                            vol.numpy() if nh else np.zeros(0), sh_nodes, sh_part, sh_t, bm_nodes, bm_part,
+                                            selector)
         model = Model(
             device=d,
             units=self.units,
@@ -1808,12 +1811,15 @@ class ModelBuilder:
         return surface, all_faces, face_elem, face_outer
 
     def _contact_interfaces(self, d, node_ids, xyz, node_index, part_ids, part_index, hex_nodes, hex_part, hex_vol, sh_nodes,
-                            sh_part, sh_t, bm_nodes, bm_part):
+                            sh_part, sh_t, bm_nodes, bm_part, selector):
         """Device data of each contact interface: slave nodes, segments, thickness offsets. Beams of a
-        single surface's parts contribute their nodes as slaves, offset by half the section's size."""
+        single surface's parts contribute their nodes as slaves, offset by half the section's size.
+        ``selector``: _surface_selector's result (None without contacts)."""
         from .model import ContactInterface
 
         out = []
+        if not self.contacts:
+            return out
         nn = len(node_ids)
         # contact thickness of each shell: t, or for a single surface with SSTHK = 0,
         # min(t, 0.4 x shortest edge) (LS-DYNA); a node's half thickness is its shells' largest
@@ -1855,7 +1861,7 @@ class ModelBuilder:
         if len(sh_nodes):
             A, dg = quad_area_diag(sh_nodes)
             sh_k = bulk[sh_part] * A / np.maximum(dg, 1e-30)
-        surface, all_faces, face_elem, face_outer = self._surface_selector(sh_nodes, sh_part, hex_nodes, hex_part, node_index)
+        surface, all_faces, face_elem, face_outer = selector
         face_k = np.zeros(len(all_faces))
         if len(all_faces):
             A, _ = quad_area_diag(all_faces)
