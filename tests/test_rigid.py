@@ -489,6 +489,44 @@ def test_prescribed_rigid_displacement_moves_a_body_through_its_points(tmp_path)
         assert np.all(v[t > 3.01] == 0.0) and abs(x[-1] + 3.0) < 0.02
 
 
+def test_prescribed_rigid_acceleration_moves_a_body_as_the_kinematics_say(tmp_path):
+    """*BOUNDARY_PRESCRIBED_MOTION_RIGID with VAD = 1: the rigid block accelerates in x by the
+    curve 2 mm/ms^2 up to 1 ms and -1 mm/ms^2 from 1.5 ms (linear between), and spins up about z
+    at 0.3 rad/ms^2: its velocity is the curve's integral (trapezoidal, exact for a piecewise-linear
+    acceleration) within 0.003 mm/ms (the sampled v^{n+1/2} is half a step, dt/2 |a| = 0.002, off
+    t^n), its centre the double integral within 1e-4 mm (the leapfrog integrates it exactly up to
+    float32 curves: 2.4e-6 measured), its spin 0.3 t within 5e-4 rad/ms (the half step: 3e-4) and its
+    turn 0.15 t^2 within 1e-5 rad (4e-8 measured). Through a deck (VAD 1 written and read back)."""
+    from warpcrash.io.keyword import read, write
+
+    b = wc.ModelBuilder()
+    rigid_box(b, 1, 1, (1, 1, 1), (10.0, 10.0, 10.0), (-5.0, -5.0, -5.0))
+    ta, ax = [0.0, 1.0, 1.5, 10.0], [2.0, 2.0, -1.0, -1.0]
+    b.add_curve(1, ta, ax)
+    b.add_curve(2, [0.0, 10.0], [0.3, 0.3])
+    b.add_prescribed_rigid_velocity(1, 1, 1, vad=1)
+    b.add_prescribed_rigid_velocity(1, 7, 2, vad=1)
+    b.controls.dt_max = 0.002
+    write(b, str(tmp_path / "d.k"))
+    assert "*BOUNDARY_PRESCRIBED_MOTION_RIGID" in open(tmp_path / "d.k").read()
+    tt = np.linspace(0.0, 2.5, 2501)
+    vx = np.concatenate([[0.0], np.cumsum(0.5 * (np.interp(tt[1:], ta, ax) + np.interp(tt[:-1], ta, ax)) * np.diff(tt))])
+    xx = np.concatenate([[0.0], np.cumsum(0.5 * (vx[1:] + vx[:-1]) * np.diff(tt))])
+    for m in (b.finalize("cpu"), read(str(tmp_path / "d.k")).finalize("cpu")):
+        rec = []
+
+        def sample(s, t):
+            q = s.rb_quat.numpy()[0]  # (x, y, z, w)
+            rec.append((t, s.rb_com.numpy()[0, 0], s.rb_vel.numpy()[0, 0], 2.0 * np.arctan2(q[2], q[3]), s.rb_omega.numpy()[0, 2]))
+
+        run_sampled(m, 2.5, every=25, sample=sample)
+        t, x, v, a, w = (np.array(c) for c in zip(*rec))
+        assert np.max(np.abs(v - np.interp(t, tt, vx))) < 3e-3
+        assert np.max(np.abs(x - np.interp(t, tt, xx))) < 1e-4
+        assert np.max(np.abs(w - 0.3 * t)) < 5e-4 and np.max(np.abs(a - 0.15 * t * t)) < 1e-5
+        assert x[-1] > 3.8  # it moved: 3.875 mm by 2.5 ms
+
+
 def test_part_inertia_of_one_part_in_a_merged_body(tmp_path):
     """*PART_INERTIA on one part of a merged body (*CONSTRAINED_RIGID_BODIES): the card gives that
     part's share, the other part its elements'. Box A (20 x 10 x 10 mm at the origin) carries a

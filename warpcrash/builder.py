@@ -748,11 +748,14 @@ class ModelBuilder:
         about global x/y/z); VAD 2: the curve is the displacement (or rotation) from the start,
         and the body moves at its slope, constant between the curve's points (so it passes every
         point's displacement, within one step's travel at a slope change; a nonzero value at
-        t = 0 is not a jump: the motion starts from there)."""
+        t = 0 is not a jump: the motion starts from there); VAD 1: the curve is the acceleration
+        (angular acceleration), v^{n+1/2} = v^{n-1/2} + dt_avg a(t^n) from the body's velocity, as
+        for nodes."""
         if dof not in (1, 2, 3, 5, 6, 7):
             raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID part {pid}: DOF {dof} not supported (1-3, 5-7)")
-        if vad not in (0, 2):
-            raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID part {pid}: VAD {vad} not supported (0 velocity, 2 displacement)")
+        if vad not in (0, 1, 2):
+            raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID part {pid}: VAD {vad} not supported (0 velocity, 1 acceleration, "
+                             "2 displacement)")
         self.rigid_motion.append((int(pid), int(dof), lcid, float(scale), int(vad)))
 
     def add_rigid_body_load(self, pid: int, dof: int, lcid: int, scale: float = 1.0) -> None:
@@ -1037,8 +1040,8 @@ class ModelBuilder:
                 if int(lcid) not in self.curves:
                     raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID part {pid}: curve {lcid} is not defined (*DEFINE_CURVE)")
                 curves[next_id] = slope_curve(*self.curves[int(lcid)])
-                lcid, next_id = next_id, next_id + 1
-            rigid_motion.append((pid, dof, lcid, scale))
+                lcid, next_id, vad = next_id, next_id + 1, 0
+            rigid_motion.append((pid, dof, lcid, scale, vad))
         curve_ids = np.array(sorted(curves), dtype=np.int64)
         curve_index = {int(c): i for i, c in enumerate(curve_ids)}
         starts, cnts, cxs, cys, pos = [], [], [], [], 0

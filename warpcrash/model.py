@@ -353,6 +353,7 @@ class Model:
             t.body_chunk_start = t.body_chunk_count = i1
             t.pm_curve = wp.full((1, 6), -1, dtype=int, device=d)
             t.pm_scale = wp.zeros((1, 6), dtype=float, device=d)
+            t.pm_vad = wp.zeros((1, 6), dtype=int, device=d)
             t.load_curve = wp.full((1, 6), -1, dtype=int, device=d)
             t.load_scale = wp.zeros((1, 6), dtype=float, device=d)
             self.rb = t
@@ -370,6 +371,7 @@ class Model:
         t.con = i32(r.con)
         t.pm_curve = wp.array(r.pm_curve.astype(np.int32), dtype=int, device=d)
         t.pm_scale = wp.array(r.pm_scale.astype(np.float32), dtype=float, device=d)
+        t.pm_vad = wp.array(r.pm_vad.astype(np.int32), dtype=int, device=d)
         t.load_curve = wp.array(r.load_curve.astype(np.int32), dtype=int, device=d)
         t.load_scale = wp.array(r.load_scale.astype(np.float32), dtype=float, device=d)
         t.chunk_body, t.chunk_start, t.chunk_count, t.chunk_nodes = (i32(r.chunk_body), i32(r.chunk_start),

@@ -36,6 +36,7 @@ class RigidBodies:
     node_body: np.ndarray  # (nn,) body index or -1
     pm_curve: np.ndarray  # (nb, 6) prescribed velocity curve index per dof (x y z rx ry rz) or -1
     pm_scale: np.ndarray  # (nb, 6)
+    pm_vad: np.ndarray  # (nb, 6) 0: the curve is the velocity, 1: the acceleration
     v0: np.ndarray  # (nb, 3)
     omega0: np.ndarray  # (nb, 3)
     chunk_body: np.ndarray
@@ -69,8 +70,8 @@ def _accumulate(m, c, I, w, pts):
 def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_part, sh_nodes, sh_part, sh_t,
           bm_nodes, bm_part, part_area, node_index, curve_index, motions) -> RigidBodies | None:
     """Bodies of builder ``b`` (ModelBuilder) from its finalized element tables; None if none.
-    motions: the prescribed velocities (pid, dof, curve id, scale) as finalize resolved them (a
-    displacement, VAD 2, as its slope curve)."""
+    motions: the prescribed motions (pid, dof, curve id, scale, vad) as finalize resolved them
+    (vad 0 a velocity, 1 an acceleration; a displacement, VAD 2, came as its slope curve, vad 0)."""
     nn = len(node_ids)
     rigid_parts = [int(p) for p in part_ids if b.materials[b.parts[int(p)].mid].law == 20]
     if not rigid_parts and not b.nodal_rigid_bodies:
@@ -244,12 +245,14 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
     # prescribed velocities (*BOUNDARY_PRESCRIBED_MOTION_RIGID)
     pm_curve = np.full((nbody, 6), -1, np.int64)
     pm_scale = np.zeros((nbody, 6))
-    for pid, dof, lcid, scale in motions:
+    pm_vad = np.zeros((nbody, 6), np.int64)
+    for pid, dof, lcid, scale, vad in motions:
         if pid not in body_of_part:
             raise InputError(f"*BOUNDARY_PRESCRIBED_MOTION_RIGID: part {pid} is not a *MAT_RIGID part")
         k = dof - 1 if dof <= 3 else dof - 2
         pm_curve[body_of_part[pid], k] = curve_index(lcid)
         pm_scale[body_of_part[pid], k] = scale
+        pm_vad[body_of_part[pid], k] = vad
     # loads on the bodies (*LOAD_RIGID_BODY): a curve per force / moment component, summed per dof
     load_curve = np.full((nbody, 6), -1, np.int64)
     load_scale = np.zeros((nbody, 6))
@@ -292,7 +295,7 @@ def build(b, node_ids, xyz, node_mass, v0, part_ids, part_index, hex_nodes, hex_
             cn.extend(part.tolist())
         bcc.append(len(cb) - bcs[-1])
     return RigidBodies(labels=labels, first_part=first_part, mass=m, com=com, inertia=inertia, con=con,
-                       node_body=node_body, pm_curve=pm_curve, pm_scale=pm_scale, load_curve=load_curve,
+                       node_body=node_body, pm_curve=pm_curve, pm_scale=pm_scale, pm_vad=pm_vad, load_curve=load_curve,
                        load_scale=load_scale, v0=v_b, omega0=w_b, chunk_body=np.asarray(cb), chunk_start=np.asarray(cs),
                        chunk_count=np.asarray(cc), chunk_nodes=np.asarray(cn), body_chunk_start=np.asarray(bcs),
                        body_chunk_count=np.asarray(bcc),

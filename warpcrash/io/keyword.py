@@ -1147,8 +1147,8 @@ def _boundary_spc(c: Ctx) -> None:
 
 
 def _prescribed_motion(c: Ctx) -> None:
-    """*BOUNDARY_PRESCRIBED_MOTION_NODE / _SET / _RIGID (VAD 0 velocity, nodes also 1 acceleration and
-    2 displacement; rigid: DOF 1-3, 5-7, VAD 0 velocity and 2 displacement)."""
+    """*BOUNDARY_PRESCRIBED_MOTION_NODE / _SET / _RIGID (VAD 0 velocity, 1 acceleration, 2
+    displacement; rigid: DOF 1-3, 5-7)."""
     is_rigid = c.name.endswith("_RIGID")
     is_set = c.name.endswith("_SET")
     k0 = 1 if c.option == "ID" else 0
@@ -1157,9 +1157,8 @@ def _prescribed_motion(c: Ctx) -> None:
             continue
         nid, dof, vad, lcid = c.ints(k, ["id", "dof", "vad", "lcid"])
         sf = c.floats(k, ["id", "dof", "vad", "lcid", "sf"], [0, 0, 0, 0, 1.0])[4]
-        if vad not in ((0, 2) if is_rigid else (0, 1, 2)):
-            raise InputError(f"{c.where(c.cards[k])}: VAD {vad} is not supported yet (0 velocity"
-                             + (", 2 displacement)" if is_rigid else ", 1 acceleration, 2 displacement)"))
+        if vad not in (0, 1, 2):
+            raise InputError(f"{c.where(c.cards[k])}: VAD {vad} is not supported yet (0 velocity, 1 acceleration, 2 displacement)")
         if is_rigid:
             c.r._deferred.append(lambda pid=nid + c.tr.off("part"), dof=dof, lc=lcid + c.tr.off("curve"), sf=sf, k=k, vad=vad: _guard(
                 c, c.cards[k], c.r.b.add_prescribed_rigid_velocity, pid, dof, lc, sf, vad))

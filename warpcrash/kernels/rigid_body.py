@@ -38,6 +38,7 @@ class RigidBodyTable:
     con: wp.array(dtype=int)
     pm_curve: wp.array2d(dtype=int)  # prescribed velocity curve per dof (x y z rx ry rz) or -1
     pm_scale: wp.array2d(dtype=float)
+    pm_vad: wp.array2d(dtype=int)  # per dof: 0 the curve is the velocity (at t^{n+1/2}), 1 the acceleration (at t^n)
     load_curve: wp.array2d(dtype=int)  # *LOAD_RIGID_BODY curve per dof (fx fy fz mx my mz) or -1
     load_scale: wp.array2d(dtype=float)
     chunk_body: wp.array(dtype=int)
@@ -93,6 +94,17 @@ def rigid_body_gather(rb: RigidBodyTable, f: wp.array(dtype=wp.vec3), moment: wp
         partial_t[k] = T
 
 
+@wp.func
+def prescribed_body_rate(rb: RigidBodyTable, curves: CurveTable, b: int, k: int, old: wp.float64, t_n: float,
+                         t_half: float, ha: wp.float64):
+    # *BOUNDARY_PRESCRIBED_MOTION_RIGID dof k (x y z rx ry rz): VAD 0 the velocity at t^{n+1/2}, VAD 1
+    # old + dt_avg a(t^n) (the acceleration; VAD 2 came as its slope curve, a velocity)
+    val = wp.float64(rb.pm_scale[b, k] * curve_value(curves, rb.pm_curve[b, k], t_half))
+    if rb.pm_vad[b, k] == 1:
+        val = old + wp.float64(rb.pm_scale[b, k] * curve_value(curves, rb.pm_curve[b, k], t_n)) * ha
+    return val
+
+
 @wp.kernel
 def rigid_body_update(rb: RigidBodyTable, partial_f: wp.array(dtype=wp.vec3d), partial_t: wp.array(dtype=wp.vec3d),
                       extra_t: wp.array(dtype=wp.vec3d), gravity: wp.vec3, gravity_curve: int, curves: CurveTable,
@@ -145,7 +157,7 @@ def rigid_body_update(rb: RigidBodyTable, partial_f: wp.array(dtype=wp.vec3d), p
             vn[a] = wp.float64(0.0)
         cv = rb.pm_curve[b, a]
         if cv >= 0:
-            vn[a] = wp.float64(rb.pm_scale[b, a] * curve_value(curves, cv, t_half))
+            vn[a] = prescribed_body_rate(rb, curves, b, a, vo[a], t_n, t_half, ha)
     # rotation: L^{n+1/2}, omega at the mid-step attitude, q^{n+1}
     q = quat[b]
     wo = omega[b]
@@ -168,7 +180,7 @@ def rigid_body_update(rb: RigidBodyTable, partial_f: wp.array(dtype=wp.vec3d), p
                 w[a] = wp.float64(0.0)
             cv = rb.pm_curve[b, 3 + a]
             if cv >= 0:
-                w[a] = wp.float64(rb.pm_scale[b, 3 + a] * curve_value(curves, cv, t_half))
+                w[a] = prescribed_body_rate(rb, curves, b, 3 + a, wo[a], t_n, t_half, ha)
         qm = wp.normalize(quat_exp(w, wp.float64(0.5) * h1) * q)
         L = wp.quat_rotate(qm, rb.inertia[b] * wp.quat_rotate_inv(qm, w))
     # external work (trapezoidal): gravity and the body loads, the constraint / prescribed-motion
