@@ -80,8 +80,8 @@ def segment_grid(c, device) -> SegmentGrid:
 def prescribed_speed_bound(m: Model) -> float:
     """The largest speed any prescribed motion reaches at any time [mm/ms] (*BOUNDARY_PRESCRIBED_MOTION
     on nodes and on rigid bodies' translations: |scale| x the curve's largest |value| per dof; a
-    displacement curve (VAD 2) its largest slope; an acceleration (VAD 1) adds nothing: the speed it
-    builds is measured at each rebuild), so that the broad phase's margin covers a motion that
+    displacement curve (VAD 2) its largest slope; an acceleration (VAD 1, nodes and bodies) adds
+    nothing: the speed it builds is measured at each rebuild), so that the broad phase's margin covers a motion that
     starts between two rebuilds."""
     cs, cn, cx, cy = m.curves.start.numpy(), m.curves.count.numpy(), m.curves.x.numpy(), m.curves.y.numpy()
     cmax = np.array([np.abs(cy[a:a + n]).max() if n else 0.0 for a, n in zip(cs, cn)] + [0.0])
@@ -91,8 +91,9 @@ def prescribed_speed_bound(m: Model) -> float:
     vad, node_curve = m.pm_vad.numpy(), m.pm_curve.numpy()
     rb_curve = m.rb.pm_curve.numpy()[:, :3]
     node_peak = np.where(vad == 2, slope[node_curve], np.where(vad == 1, 0.0, cmax[node_curve]))
+    rb_peak = np.where(m.rb.pm_vad.numpy()[:, :3] == 1, 0.0, cmax[rb_curve])  # (VAD 2 came as a velocity curve)
     for curve, scale, peak in ((node_curve, m.pm_scale.numpy(), node_peak),
-                               (rb_curve, m.rb.pm_scale.numpy()[:, :3], cmax[rb_curve])):
+                               (rb_curve, m.rb.pm_scale.numpy()[:, :3], rb_peak)):
         comp = np.where(curve >= 0, np.abs(scale) * peak, 0.0)  # curve -1 reads the trailing 0
         if comp.size:
             best = max(best, float(np.sqrt((comp ** 2).sum(axis=1)).max()))
