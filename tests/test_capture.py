@@ -33,16 +33,22 @@ def wall_weld_pressure():
     return b
 
 
-@pytest.mark.parametrize("name", ["contact", "rigid_joint", "joint_stiffness", "wall_weld_pressure"])
+BUILDS = {"contact": lambda: block_on_plate(mu=0.3, v0=2.0)[0], "rigid_joint": lambda: pendulum(5.0, 25.0),
+          "joint_stiffness": lambda: turning_body(50.0, k_stop=500.0, stop=0.02, w0=0.05),
+          "wall_weld_pressure": wall_weld_pressure}
+
+
+def fresh(name, device):
+    """A new model of BUILDS[name] with its solver and initial state."""
+    m = BUILDS[name]().finalize(device)
+    return m, wc.ExplicitSolver(m), m.state()
+
+
+@pytest.mark.parametrize("name", list(BUILDS))
 def test_captured_run_equals_uncaptured(name, device):
-    build = {"contact": lambda: block_on_plate(mu=0.3, v0=2.0)[0], "rigid_joint": lambda: pendulum(5.0, 25.0),
-             "joint_stiffness": lambda: turning_body(50.0, k_stop=500.0, stop=0.02, w0=0.05),
-             "wall_weld_pressure": wall_weld_pressure}[name]
     out = []
     for graph in (False, True):
-        m = build().finalize(device)
-        solver = wc.ExplicitSolver(m)
-        s = m.state()
+        m, solver, s = fresh(name, device)
         solver.advance(s, 3000, use_graph=graph)
         e = energy_snapshot(m, s)
         out.append(np.array([e.kinetic, e.internal, e.sliding, e.total, e.external_work]))
@@ -52,7 +58,7 @@ def test_captured_run_equals_uncaptured(name, device):
     assert np.abs(out[0] - out[1]).max() <= 1e-6 * np.abs(out[0]).max()
 
 
-@pytest.mark.parametrize("name", ["contact", "rigid_joint", "joint_stiffness", "wall_weld_pressure"])
+@pytest.mark.parametrize("name", list(BUILDS))
 def test_cycle_equals_its_stages_one_after_another(name, device):
     """ExplicitSolver.step (the force sources as tasks: concurrent graph branches on a GPU; contact
     and pressure reading the failure flags copied as the cycle starts; the broad phase inside the
@@ -61,14 +67,9 @@ def test_cycle_equals_its_stages_one_after_another(name, device):
     constraint_forces, time_step, rigid_bodies, node_update): the same state, bit for bit on the
     CPU (the same launches in the same order), to 1e-6 of the energies on a GPU (the order of
     atomic sums), through a weld failure and pressure, contact with friction, joints and bodies."""
-    build = {"contact": lambda: block_on_plate(mu=0.3, v0=2.0)[0], "rigid_joint": lambda: pendulum(5.0, 25.0),
-             "joint_stiffness": lambda: turning_body(50.0, k_stop=500.0, stop=0.02, w0=0.05),
-             "wall_weld_pressure": wall_weld_pressure}[name]
     runs = []
     for staged in (False, True):
-        m = build().finalize(device)
-        solver = wc.ExplicitSolver(m)
-        s = m.state()
+        m, solver, s = fresh(name, device)
         for c in range(1500):
             first = c % solver.contact_rebuild_cycles == 0
             if not staged:
