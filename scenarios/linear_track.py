@@ -7,8 +7,8 @@ Status (coarse mesh, no self contact): meets the issue's limits (tests/test_truc
 docs/TRUCK.md, Findings, for the tyre facets and the bumper brace that made it so.
 Fine mesh (WARPCRASH_TRUCK_H=18, self contact, 178 s on an H100, session 18; 124 s in session 19): travel
 41.58 m, speed loss 0.3%, stoppers untouched, energy ratio 1.0000, but a lateral drift of 96-204 mm (the cab
-201 mm; limit 100): the
-free steering's response to the default vehicle's lateral CG offset (docs/TRUCK.md, Session 18).
+201 mm; limit 100): the free steering's response to the default vehicle's lateral CG offset (docs/TRUCK.md,
+Session 18).
 Run: ``warpcrash run scenarios/linear_track.py``.
 """
 from __future__ import annotations

@@ -99,10 +99,9 @@ def prescribed_body_rate(rb: RigidBodyTable, curves: CurveTable, b: int, k: int,
                          t_half: float, ha: wp.float64):
     # *BOUNDARY_PRESCRIBED_MOTION_RIGID dof k (x y z rx ry rz): VAD 0 the velocity at t^{n+1/2}, VAD 1
     # old + dt_avg a(t^n) (the acceleration; VAD 2 came as its slope curve, a velocity)
-    val = wp.float64(rb.pm_scale[b, k] * curve_value(curves, rb.pm_curve[b, k], t_half))
     if rb.pm_vad[b, k] == 1:
-        val = old + wp.float64(rb.pm_scale[b, k] * curve_value(curves, rb.pm_curve[b, k], t_n)) * ha
-    return val
+        return old + wp.float64(rb.pm_scale[b, k] * curve_value(curves, rb.pm_curve[b, k], t_n)) * ha
+    return wp.float64(rb.pm_scale[b, k] * curve_value(curves, rb.pm_curve[b, k], t_half))
 
 
 @wp.kernel

@@ -48,6 +48,12 @@ vec5 = wp.types.vector(5, wp.float32)
 
 
 @wp.func
+def column_vec5(a: wp.array2d(dtype=float), e: int):
+    # column e of a component-major (5, shells) array (the hourglass forces), as common.column_vec6
+    return vec5(a[0, e], a[1, e], a[2, e], a[3, e], a[4, e])
+
+
+@wp.func
 def elastic_plane_stress(de: vec6, E: float, nu: float):
     # plane-stress elastic stress of a strain (tensor shear components, zz left out)
     eb = E / (1.0 - nu * nu)
@@ -277,7 +283,7 @@ def shell_kinematics(
         kb = qm * E * t * t * t * A * bb / 192.0
         qd = vec5(wp.dot(gam, VX), wp.dot(gam, VY), wp.dot(gam, VZ), wp.dot(gam, WX), wp.dot(gam, WY))
         kk = vec5(km, km, kw, kb, kb)
-        Hq = vec5(sh_hg[0, e], sh_hg[1, e], sh_hg[2, e], sh_hg[3, e], sh_hg[4, e])
+        Hq = column_vec5(sh_hg, e)
         dHG = float(0.0)
         stiff = sh.part_hg_type[part] > 3
         tau = Ls / c
@@ -403,7 +409,7 @@ def shell_element_update(
     e1, e2, e3, X, Y, Z, A, B1, B2 = shell_frame(wp.vec3(0.0), shell_corner(sh, x, e, 1), shell_corner(sh, x, e, 2),
                                                  shell_corner(sh, x, e, 3))
     gam = hourglass_gamma(X, Y, B1, B2)
-    Qh = vec5(sh_hg[0, e], sh_hg[1, e], sh_hg[2, e], sh_hg[3, e], sh_hg[4, e])
+    Qh = column_vec5(sh_hg, e)
     Nc = vec4(0.25, 0.25, 0.25, 0.25)
     FX = vec4()
     FY = vec4()
