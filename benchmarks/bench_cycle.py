@@ -263,10 +263,12 @@ def state_bytes(model, s) -> int:
 
 
 def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex", precrush: float = 0.0,
-          kernels: bool = False, shell_split: bool = False, concurrent: bool = True) -> dict:
+          kernels: bool = False, shell_split: bool = False, concurrent: bool = True, nsbcs: int = 0) -> dict:
     build = {"shell": build_plate, "tube": build_tube, "hex": build_block, "truck": build_truck}[kind]
     model = build(n_target, device)
     solver = wc.ExplicitSolver(model, shell_split=shell_split, concurrent=concurrent)
+    if nsbcs > 0:  # the broad phase's rebuild interval (its motion margin scales with it)
+        solver.contact_rebuild_cycles = nsbcs
     cuda = wp.get_device(device).is_cuda
     s = model.state()
     solver.advance(s, 64)  # warm-up (compile, capture; CPU: recorded launches)
@@ -289,7 +291,7 @@ def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex",
     return dict(
         elements=model.element_count, nodes=model.node_count, us=us, ecps=model.element_count / (us * 1e-6),
         stages=st, mem=state_bytes(model, s), floor=floor_us, dt=float(s.dt.numpy()[1]),
-        overflow=int(solver.contact_overflow.numpy().sum()), kernels=prof, branches=branches, loads=loads.count,
+        overflow=int(solver.contact_overflow.numpy().sum()), nsbcs=solver.contact_rebuild_cycles, kernels=prof, branches=branches, loads=loads.count,
     )
 
 
@@ -322,6 +324,7 @@ def main():
                    help="shell stages: one thread per shell (fused), three launches (split; kind printed with /s), or both")
     p.add_argument("--concurrent", default="on", choices=["on", "off", "both"],
                    help="GPU: the force sources on streams of their own (on), one after another (off; kind printed with /1), or both")
+    p.add_argument("--nsbcs", default="0", help="contact models: broad-phase rebuild intervals to time, e.g. 10,40 (0: the model's)")
     a = p.parse_args()
     dev = a.device
     cuda = wp.get_device(dev).is_cuda
@@ -341,15 +344,16 @@ def main():
     paths = {"fused": [False], "split": [True], "both": [False, True]}[a.shells]
     modes = {"on": [True], "off": [False], "both": [True, False]}[a.concurrent]
     for kind in a.kinds.split(","):
-        for n, split, conc in ((n, split, c) for n in sizes for split in (paths if kind != "hex" else [False]) for c in modes):
+        for n, split, conc, nsb in ((n, split, c, b) for n in sizes for split in (paths if kind != "hex" else [False])
+                                    for c in modes for b in [int(v) for v in a.nsbcs.split(",")]):
             r = bench(n, dev, a.cycles if cuda else max(a.cycles // 10, 10), bw, kind, a.precrush if kind == "tube" else 0.0,
-                      a.kernels, split, conc)
+                      a.kernels, split, conc, nsb)
             st = r["stages"]
             ratio = r["us"] / r["floor"] if math.isfinite(r["floor"]) else float("nan")
             print(f"{kind + ('/s' if split else '') + ('' if conc else '/1'):>7} {r['elements']:9d} {r['nodes']:9d} {r['us']:9.1f} {r['ecps']:11.3e} {st['elements']:6.1f} "
                   f"{st.get('contact', 0.0):6.1f} {st.get('broad', 0.0):6.1f} {st['time_step']:5.1f} {st['nodes']:6.1f} "
                   f"{st.get('constraints', 0.0):5.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}"
-                  f"   (dt {1e3 * r['dt']:.3g} us, contact overflow {r['overflow']}, module loads after warm-up {r['loads']})", flush=True)
+                  f"   (dt {1e3 * r['dt']:.3g} us, NSBCS {r['nsbcs']}, contact overflow {r['overflow']}, module loads after warm-up {r['loads']})", flush=True)
             for label, ends in r["branches"]:
                 print(f"      branches ({label}) end at, us into the captured cycle: "
                       + ", ".join(f"{name} {t:.1f}" for name, t in ends))

@@ -29,7 +29,8 @@
 #   moments steering_moments.py: the road's moments about the front kingpins, fine mesh, 100-300 ms
 #           (+ $HEADING_ARGS)
 #   ncu_shell, ncu_tube, ncu_truck  Nsight Compute (--set full) on the 1M plate's, the 200k tube's and
-#           the fine truck's largest kernels (benchmarks/ncu_profile.py), details in the log
+#           the fine truck's largest kernels (benchmarks/ncu_profile.py; $NCU_RE: other kernels), details in the log
+#   nsbcs   bench_cycle.py, the fine truck and the 200k tube at broad-phase rebuild intervals $NSBCS (default 10,40)
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=18), results in $OUT/lt
 #   idle    the fine-mesh idle run, results in $OUT/idle
 # Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).
@@ -55,6 +56,8 @@ for st in "$@"; do
     truck)  timeout ${T_truck:-300} python3 benchmarks/bench_cycle.py --kinds truck --sizes 166783 --kernels --shells ${SHELLS:-both} --concurrent ${CONC:-both} ;;
     shell)  timeout ${T_shell:-200} python3 benchmarks/bench_cycle.py --kinds shell --sizes 1000000 --kernels --shells ${SHELLS:-both} ;;
     tube200) timeout ${T_tube200:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --kernels --shells ${SHELLS:-both} --concurrent ${CONC:-both} ;;
+    nsbcs)  timeout ${T_nsbcs:-300} python3 benchmarks/bench_cycle.py --kinds truck --sizes 166783 --nsbcs ${NSBCS:-10,40} &&
+            timeout ${T_nsbcs:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --nsbcs ${NSBCS:-10,40} ;;
     variants) timeout ${T_variants:-300} python3 benchmarks/bench_kernel_variants.py --n 1000000 \
               --only "base,block 256,block 64,maxreg 168/128,maxreg 128/256,maxreg 128/128,maxreg 96/128,${VONLY:-}" ${VEXTRA:-} ;;
     shellcmp) timeout ${T_shellcmp:-200} python3 benchmarks/bench_kernel_variants.py --n 1000000 \
@@ -78,6 +81,7 @@ for st in "$@"; do
               tube)  args="--kind tube --size 200000 --precrush 0.3"; re="shell_bt_forces|node_update|contact_nodes_to_segments|contact_candidates"; n=8 ;;
               truck) args="--kind truck --size 166783"; re="shell_bt_forces|node_update|contact_nodes_to_segments|beam_forces|hex_internal_forces|contact_candidates"; n=12 ;;
             esac
+            re=${NCU_RE:-$re}
             timeout ${T_ncu:-300} ncu --clock-control none --profile-from-start off --kernel-name "regex:$re" \
               --launch-skip ${NCU_SKIP:-6} --launch-count ${NCU_N:-$n} --set full --import-source no \
               -o "$OUT/ncu_$k" python3 benchmarks/ncu_profile.py $args &&

@@ -376,8 +376,9 @@ def test_stiffener_outside_the_interface_gives_its_shell_nodes_no_offset(device)
 def test_candidate_overflow_is_reported(tmp_path, device, monkeypatch):
     """The broad phase keeps CONTACT_CANDIDATES segments per slave node; a node with more walks
     the hash grid in the cycle instead, and the run says so (summary and a warning). With a limit
-    of 2 the 50 m/s plates above overflow, and end where they end with the default 64 (no contact
-    missed: the same positions to 1e-9 of the plate size)."""
+    of 2 the 50 m/s plates above overflow, and end where they end with the default 96 (no contact
+    missed: the same positions to 1e-9 of the plate size). So do the nodes whose pairs find the
+    pair arrays (CONTACT_PAIRS_PER_NODE x slave nodes) full."""
     import warpcrash.solver as solver_mod
 
     def plates():
@@ -398,6 +399,13 @@ def test_candidate_overflow_is_reported(tmp_path, device, monkeypatch):
         r2 = wc.simulate(plates(), str(tmp_path / "b"))
     assert r2.summary["contact_candidate_overflow"][1] > 0
     assert np.abs(r2.state.x.numpy() - r.state.x.numpy()).max() < 1e-9 * 40.0
+    # the pair arrays full (room for 0.05 pairs per slave node): the nodes past their end overflow too
+    monkeypatch.setattr(solver_mod, "CONTACT_CANDIDATES", 96)
+    monkeypatch.setattr(solver_mod, "CONTACT_PAIRS_PER_NODE", 0.05)
+    with pytest.warns(UserWarning, match="CONTACT_PAIRS_PER_NODE"):
+        r3 = wc.simulate(plates(), str(tmp_path / "c"))
+    assert r3.summary["contact_candidate_overflow"][1] > 0
+    assert np.abs(r3.state.x.numpy() - r.state.x.numpy()).max() < 1e-9 * 40.0
 
 
 def test_size_classes_keep_the_reach_of_fine_segments_short(device):
@@ -432,8 +440,9 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
     as a graph, the nodes are moved (one plate 7 mm sideways, out of the first bounding box, all jittered 0.5 mm) and the graph
     replayed: the lists must be those of the moved nodes. (A graph of several wp.HashGrid builds
     gave every grid the last one's descriptor on CUDA: this test, run on a GPU, catches that.)
-    Both times the narrow phase's order must be the slave nodes stably sorted by candidate count,
-    most first.
+    Both times the lists must be stored node after node (each node's first pair the exclusive
+    scan of the counts), and be the same, in the same order, when the walk over a node's cells is
+    cut among 8 threads (the GPU's CANDIDATE_LANES) as with one.
     The first build has no dt yet: every segment has its largest reach (half diagonal hd +
     thickness offset + hd of motion margin). For the replay one node moves at 50 mm/ms and
     dt = 1e-3 ms, so the margin is 4 x 10 cycles x dt x 50 = 2 mm: the 2 mm segments keep their
@@ -463,7 +472,10 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
     reach = c.seg_reach.numpy()
     hd = c.seg_half_diag.numpy()
     origin = np.asarray(c.origin)
-    cand, count = solver._cands[0]
+    from warpcrash.solver import CandidatePairs
+
+    laned = ExplicitSolver(model)
+    laned._cands = [CandidatePairs(len(c.slave_nodes.numpy()), 8, device)]
 
     def check(x, reach):
         cen = (x[seg].mean(axis=1) - origin).astype(np.float32)
@@ -473,15 +485,19 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
         own = (seg[None, :, :] == slave[:, None, None]).any(axis=2)
         must = (d2 <= r2 * (1.0 - 1e-4)) & ~own
         allowed = (d2 <= r2 * (1.0 + 1e-4)) & ~own
-        cl, cn = cand.numpy(), count.numpy()
+        cp = solver._cands[0]
+        lists, cn = cp.lists(), cp.count.numpy()
         assert (cn >= 0).all() and must.sum(axis=1).max() > 4
+        assert np.array_equal(cp.start.numpy(), np.concatenate([[0], np.cumsum(cn)[:-1]]))
+        assert np.array_equal(cp.node.numpy()[:cn.sum()], np.repeat(np.arange(len(slave)), cn))
         for i in range(len(slave)):
-            got = cl[i, :cn[i]]
+            got = lists[i]
             assert len(set(got)) == len(got)
             assert set(np.nonzero(must[i])[0]) <= set(got) <= set(np.nonzero(allowed[i])[0]), f"slave {i}"
-        # the narrow phase's thread order: the slave nodes sorted by count, mesh order among equals
-        order = solver._orders[0][1].numpy()[:len(slave)]
-        assert len(np.unique(cn)) > 3 and np.array_equal(order, np.argsort(-cn, kind="stable"))
+        laned.rebuild_contact(state)  # the same State, the walk cut among 8 threads per node
+        lanes8 = laned._cands[0]
+        assert np.array_equal(lanes8.count.numpy(), cn)
+        assert np.array_equal(lanes8.seg.numpy()[:cn.sum()], cp.seg.numpy()[:cn.sum()])
 
     solver.rebuild_contact(state)
     check(x0, reach)

@@ -148,7 +148,10 @@ def simulate(model: Model, out_dir: str, end_time: float | None = None, progress
     if overflow.any():  # a slave node had more candidate segments than the broad phase keeps
         summary["contact_candidate_overflow"] = {int(c.cid): int(n) for c, n in zip(model.contacts, overflow)}
         cap = solver.contact_candidate_limit
-        warnings.warn(f"contact: more candidate segments than CONTACT_CANDIDATES = {cap} per slave node "
+        from .solver import CONTACT_PAIRS_PER_NODE  # (read at the call: tests change it)
+
+        warnings.warn(f"contact: more candidate segments than CONTACT_CANDIDATES = {cap} per slave node, or than "
+                      f"CONTACT_PAIRS_PER_NODE = {CONTACT_PAIRS_PER_NODE:g} per slave node in all "
                       f"(node-rebuilds by *CONTACT id: {summary['contact_candidate_overflow']}); those nodes walked "
                       f"the hash grid every cycle (slower, not less exact): a few coarse segments set a long reach")
     writer.close(summary)

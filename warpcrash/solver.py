@@ -16,9 +16,9 @@ read, so it can be captured in a CUDA graph:
     walls    : wall_force_block_sum -> moving_wall_update       (moving rigid walls only)
 
 With contact, every NSBCS (contact_rebuild_cycles) cycles begin with the broad-phase rebuild (segment
-centroids, grid_cell_keys -> radix sort -> grid_cell_ranges, candidate lists, the slave nodes sorted by
-candidate count), captured in the
-same graph.
+centroids, grid_cell_keys -> radix sort -> grid_cell_ranges; candidate_lane_counts -> candidate_totals ->
+scan -> candidate_pairs: every slave node's candidate segments as (node, segment) pairs), captured in
+the same graph; each cycle's contact is candidate_pair_penetrations -> contact_nodes_to_segments.
 """
 from __future__ import annotations
 
@@ -30,7 +30,8 @@ from .kernels.beam import BEAM_BLOCK, BEAM_CPU_POINTS, BeamSections, beam_result
 from .kernels.common import vec6
 from .kernels.constraints import (joint_pair_forces, joint_stiffness_torques, spotweld_forces, tied_force_transfer,
                                  tied_offset_forces, tied_slave_motion)
-from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, candidate_order_keys, contact_candidates, contact_nodes_to_segments,
+from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, candidate_lane_counts, candidate_pair_penetrations,
+                              candidate_pairs, candidate_totals, contact_nodes_to_segments,
                               contact_overflow_nodes, grid_cell_keys, grid_cell_ranges, grid_query_radius, segment_centroids,
                               SPEED_BLOCK, SPEED_CHUNK, contact_margin_finalize, node_speed_block_max)
 from .kernels.discrete import discrete_forces
@@ -47,7 +48,33 @@ from .model import Model, State
 OVERFLOW_LANES = 1024  # threads of contact_overflow_nodes (they stride over the overflowed nodes)
 CONTACT_REBUILD_CYCLES = 10  # default broad-phase rebuild interval (NSBCS; the reach covers the motion meanwhile)
 CONTACT_CANDIDATES = 96  # segments kept per slave node at a rebuild (more: counted in contact_overflow;
-# the fine truck at rest has up to 75, the 99th percentile 45)
+# the fine truck at rest has up to 20, the 99th percentile 11, the mean 0.94)
+CONTACT_PAIRS_PER_NODE = 16  # candidate pairs stored per slave node on average (beyond them: overflow, as above)
+CANDIDATE_LANES = 8  # GPU threads per slave node in the broad phase's walk over its cells (CPU: 1)
+
+
+class CandidatePairs:
+    """One interface's broad-phase result: per slave node its candidate count (-1: overflowed,
+    left to the grid walk every cycle), its first pair (the exclusive scan of kept) and per lane
+    of the walk its count; then the (segment, slave node) pairs in node order, a node's in cell
+    order, and each pair's penetration of this cycle [mm]."""
+
+    def __init__(self, slaves: int, lanes: int, device):
+        n = max(slaves, 1)
+        self.lanes = lanes
+        self.lane_count = wp.zeros(n * lanes, dtype=int, device=device)
+        self.count = wp.zeros(n, dtype=int, device=device)
+        self.kept = wp.zeros(n, dtype=int, device=device)
+        self.start = wp.zeros(n, dtype=int, device=device)
+        pairs = max(int(n * CONTACT_PAIRS_PER_NODE), 1)
+        self.seg = wp.zeros(pairs, dtype=int, device=device)
+        self.node = wp.zeros(pairs, dtype=int, device=device)
+        self.pen = wp.zeros(pairs, dtype=float, device=device)
+
+    def lists(self) -> list:
+        """Host copy: per slave node its candidate segments (None where it overflowed)."""
+        count, start, seg = self.count.numpy(), self.start.numpy(), self.seg.numpy()
+        return [None if c < 0 else seg[a:a + c] for c, a in zip(count, start)]
 
 
 def segment_grid(c, device) -> SegmentGrid:
@@ -151,8 +178,7 @@ class ExplicitSolver:
         self._surfaces = [contact_surface(c) for c in model.contacts]  # per interface: its ContactSurface
         self._grids = []  # per interface: its SegmentGrid
         self._centroids = []
-        self._cands = []
-        self._orders = []
+        self._cands = []  # per interface: its CandidatePairs
         self._overflowed = []
         self._fields = {}  # (id(State), interface): (that State, its ContactFields)
         self._snapshots = {}  # id(State): (that State, (solid, shell) failure flags at the cycle's start)
@@ -175,11 +201,7 @@ class ExplicitSolver:
             self._grids.append(segment_grid(c, model.device))
             self._centroids.append(wp.zeros(c.seg_nodes.shape[0], dtype=wp.vec3, device=model.device))
             ns = c.slave_nodes.shape[0]
-            self._cands.append((wp.zeros((ns, self.contact_candidate_limit), dtype=int, device=model.device),
-                                wp.zeros(ns, dtype=int, device=model.device)))
-            # the slave nodes in order of their candidate count (sort keys, values; 2 x: the radix sort's buffers)
-            self._orders.append((wp.zeros(2 * max(ns, 1), dtype=int, device=model.device),
-                                 wp.array(np.tile(np.arange(max(ns, 1), dtype=np.int32), 2), dtype=int, device=model.device)))
+            self._cands.append(CandidatePairs(ns, CANDIDATE_LANES if wp.get_device(model.device).is_cuda else 1, model.device))
             # the slave nodes that overflowed at the last rebuild, and how many
             self._overflowed.append((wp.zeros(ns, dtype=int, device=model.device), wp.zeros(1, dtype=int, device=model.device)))
         # the broad phase's motion margin [mm], from the largest nodal speed at each rebuild
@@ -336,7 +358,7 @@ class ExplicitSolver:
                         block_dim=SPEED_BLOCK, device=m.device)
         wp.launch_tiled(contact_margin_finalize, dim=[1], inputs=[self._speed_partial, self._prescribed_speed, s.dt, self.contact_rebuild_cycles],
                         outputs=[self.contact_margin], block_dim=SPEED_BLOCK, device=m.device)
-        for k, (cs, g, cen, (cand, count)) in enumerate(zip(self._surfaces, self._grids, self._centroids, self._cands)):
+        for k, (cs, g, cen, cp) in enumerate(zip(self._surfaces, self._grids, self._centroids, self._cands)):
             ns = cs.seg_nodes.shape[0]
             wp.launch(segment_centroids, ns, inputs=[cs, s.x], outputs=[cen], device=m.device)
             wp.launch(grid_cell_keys, ns, inputs=[g, cen], device=m.device)
@@ -347,14 +369,15 @@ class ExplicitSolver:
             wp.launch(grid_query_radius, cs.class_count, inputs=[g, self.contact_margin], device=m.device)
             ovf_nodes, ovf_count = self._overflowed[k]
             ovf_count.zero_()
-            wp.launch(contact_candidates, cs.slave_nodes.shape[0], inputs=[cs, g, s.x],
-                      outputs=[cand, count, self.contact_overflow[k:k + 1], ovf_nodes, ovf_count], device=m.device)
-            # so that the threads of a warp loop over about as many candidates (the fine truck at rest: its
-            # warps' lane-iterations were 2.35x the candidates in mesh order)
-            keys, order = self._orders[k]
-            n_sl = cs.slave_nodes.shape[0]
-            wp.launch(candidate_order_keys, n_sl, inputs=[count, int(cand.shape[1])], outputs=[keys, order], device=m.device)
-            wp.utils.radix_sort_pairs(keys, order, n_sl, end_bit=max(int(cand.shape[1] + 2).bit_length(), 1))
+            ovf = self.contact_overflow[k:k + 1]
+            n_sl, lanes = cs.slave_nodes.shape[0], cp.lanes
+            wp.launch(candidate_lane_counts, n_sl * lanes, inputs=[cs, g, s.x, lanes, cp.seg, cp.node], outputs=[cp.lane_count],
+                      device=m.device)
+            wp.launch(candidate_totals, n_sl, inputs=[cp.lane_count, lanes, int(self.contact_candidate_limit)],
+                      outputs=[cp.count, cp.kept, ovf, ovf_nodes, ovf_count], device=m.device)
+            wp.utils.array_scan(cp.kept, cp.start, inclusive=False)
+            wp.launch(candidate_pairs, n_sl * lanes, inputs=[cs, g, s.x, lanes, cp.lane_count, cp.start],
+                      outputs=[cp.count, ovf, ovf_nodes, ovf_count, cp.seg, cp.node], device=m.device)
 
     def contact_forces(self, s: State) -> None:
         """Penalty contact forces of every interface (added to f and to the contact array fc)."""
@@ -368,10 +391,13 @@ class ExplicitSolver:
 
     def _contact_interfaces(self, s: State) -> None:
         m = self.model
-        for k, (cs, g, cen, (cand, count)) in enumerate(zip(self._surfaces, self._grids, self._centroids, self._cands)):
+        for k, (cs, g, cp) in enumerate(zip(self._surfaces, self._grids, self._cands)):
             cf = self._contact_fields(s, k)
             n = cs.slave_nodes.shape[0]
-            wp.launch(contact_nodes_to_segments, n, inputs=[cs, cand, count, self._orders[k][1], cf], block_dim=CONTACT_BLOCK, device=m.device)
+            wp.launch(candidate_pair_penetrations, n, inputs=[cs, cf, cp.start, cp.kept, cp.seg, cp.node, n], outputs=[cp.pen],
+                      device=m.device)
+            wp.launch(contact_nodes_to_segments, n, inputs=[cs, cp.start, cp.count, cp.seg, cp.pen, cf], block_dim=CONTACT_BLOCK,
+                      device=m.device)
             # the nodes whose candidate list overflowed at the last rebuild (none: every thread returns at once)
             lanes = min(n, OVERFLOW_LANES)
             wp.launch(contact_overflow_nodes, lanes, inputs=[cs, g, *self._overflowed[k], lanes, cf], device=m.device)
