@@ -109,15 +109,15 @@ def test_mass_scaling_reaches_target_and_reports_added_mass(tmp_path, device):
     b.controls.end_time = 0.05
     model = b.finalize(device)
     rho_v = 7.85e-6 * 1000.0
-    # element dt = L/c raised to |DT2MS| (LS-DYNA DT2MS < 0): scale factor (dt2ms / dt)^2; the step
-    # is TSSFAC dt2ms
+    # element dt at rest = L / (Q2 c + sqrt((Q2 c)^2 + c^2)) (the linear bulk viscosity, Q2 0.06)
+    # raised to |DT2MS| (LS-DYNA DT2MS < 0): scale factor (dt2ms / dt)^2; the step is TSSFAC dt2ms
     c = np.sqrt(210.0 * 0.7 / (1.3 * 0.4) / 7.85e-6)
-    factor = (5e-3 / (5.0 / c)) ** 2
+    factor = (5e-3 / (5.0 / (c * (0.06 + np.sqrt(1.0 + 0.06 ** 2))))) ** 2
     assert abs(model.total_mass / (rho_v * factor) - 1.0) < 1e-4
     assert abs(model.added_mass_per_part[0] - rho_v * (factor - 1.0)) < 1e-4 * rho_v * factor
     wc.simulate(model, str(tmp_path))
     names, g = read_csv(str(tmp_path / "glstat.csv"))
-    assert np.allclose(g[2:, names.index("dt")], 0.9 * 5e-3, rtol=1e-4)  # first cycle: linear bulk viscosity assumed
+    assert np.allclose(g[2:, names.index("dt")], 0.9 * 5e-3, rtol=1e-4)
     assert abs(g[-1, names.index("added_mass")] - model.added_mass_per_part[0]) < 1e-9
     mnames, ms = read_csv(str(tmp_path / "matsum.csv"))  # per part, as LS-DYNA's matsum
     assert abs(ms[-1, mnames.index("added_mass")] / model.added_mass_per_part[0] - 1.0) < 1e-8
@@ -131,11 +131,12 @@ def test_mass_scaling_reaches_target_and_reports_added_mass(tmp_path, device):
 
 @pytest.mark.parametrize("sign", [-1.0, 1.0])
 def test_dt2ms_sign_adds_mass_below_or_brings_every_element_to_the_step(tmp_path, sign):
-    """*CONTROL_TIMESTEP DT2MS through a deck: two free hex blocks, 5 mm and 10 mm elements (dt
-    L / c = 0.97 and 1.93 us), DT2MS = +-1.7 us. DT2MS < 0 (LS-DYNA: mass added only where the
-    element's dt is below |DT2MS|): the small block gets the density factor (|DT2MS| / dt)^2 = 3.09,
-    the large one none. DT2MS > 0 (LS-DYNA: every element at DT2MS, mass added below and taken away
-    above): the large block's factor is 0.77 and its added mass negative. Checked against those
+    """*CONTROL_TIMESTEP DT2MS through a deck: two free hex blocks, 5 mm and 10 mm elements (dt at
+    rest L / (Q2 c + sqrt((Q2 c)^2 + c^2)) = 0.91 and 1.82 us, Q2 = 0.06), DT2MS = +-1.7 us.
+    DT2MS < 0 (LS-DYNA: mass added only where the element's dt is below |DT2MS|): the small block
+    gets the density factor (|DT2MS| / dt)^2 = 3.46, the large one none. DT2MS > 0 (LS-DYNA: every
+    element at DT2MS, mass added below and taken away above): the large block's factor is 0.87
+    and its added mass negative. Checked against those
     factors (1e-5: float32 element dt), the total mass, and the step taken, TSSFAC |DT2MS| (1e-4:
     the geometry moves a little); the deck written back keeps the sign."""
     from warpcrash.io.keyword import read, write
@@ -158,11 +159,11 @@ def test_dt2ms_sign_adds_mass_below_or_brings_every_element_to_the_step(tmp_path
     (tmp_path / "b.k").write_text("".join(lines))
     model = read(str(tmp_path / "b.k")).finalize("cpu")
     c = np.sqrt(210.0 / 7.85e-6)  # nu = 0: the hex's dilatational wave speed is sqrt(E / rho)
-    f = np.array([(target / (L / c)) ** 2 for L in (5.0, 10.0)])
+    f = np.array([(target / (L / (c * (0.06 + np.sqrt(1.0 + 0.06 ** 2))))) ** 2 for L in (5.0, 10.0)])
     if sign < 0:
         f[1] = 1.0
     m0 = 7.85e-6 * np.array([1e3, 8e3])
-    assert f[0] > 3.0 and (f[1] == 1.0 if sign < 0 else f[1] < 0.8)
+    assert f[0] > 3.0 and (f[1] == 1.0 if sign < 0 else f[1] < 0.9)
     assert np.allclose(model.added_mass_per_part, m0 * (f - 1.0), rtol=1e-5, atol=1e-12)
     assert abs(model.total_mass / (m0 * f).sum() - 1.0) < 1e-5
     res = wc.simulate(model, str(tmp_path / "out"))
@@ -303,8 +304,8 @@ def test_dt2ms_brings_a_stiff_spring_to_the_target_step(tmp_path, sign):
     """*CONTROL_TIMESTEP DT2MS with a spring: two hex blocks joined by a 2000 kN/mm spring, whose
     own step 2 sqrt(m*/k) would be 0.4 us against DT2MS = 1.7 us. Both ends get the mass 2 m*_req,
     m*_req = k DT2MS^2 / 4, so the spring's step is DT2MS (either sign: DT2MS > 0 never takes a
-    spring's mass away): its element dt is DT2MS at every sample (1e-4; the blocks' own, in
-    compression, fall to 0.94 DT2MS by the linear bulk viscosity), the added mass is the spring
+    spring's mass away): its element dt is DT2MS at every sample (1e-4; the blocks', scaled to
+    DT2MS at rest with the linear bulk viscosity, fall below it in compression), the added mass is the spring
     part's, and the energy stays bounded: within 1% (0.25% measured, level from the first
     0.03 ms: the leapfrog's kinetic energy measure departs from the energy it conserves by
     O((omega dt)^2) when a spring steps near its limit; an unstable step grows without bound)."""

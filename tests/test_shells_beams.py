@@ -693,8 +693,8 @@ def test_mass_scaling_matches_every_kernel_step_on_a_distorted_mixed_mesh(device
     (hex volume / largest face, shell L_s = A / longest side, 2 A / longest side for triangles,
     with stiffness damping, beam L / c). Independent check of the two against each other on every
     element type at once, distorted: with DT2MS at 1.5 x the largest element step every element is
-    scaled, so every element's own step (the kernels', after two cycles at rest: the first assumes
-    linear bulk viscosity) must come out at |DT2MS| (2e-4: float32 steps and factors; a formula
+    scaled, so every element's own step (the kernels', after two cycles at rest; a hex's with the
+    linear bulk viscosity, as in every cycle) must come out at |DT2MS| (2e-4: float32 steps and factors; a formula
     that differs between builder and kernel misses by the ratio of the two, e.g. 2x for triangles)."""
     m0 = _mixed_distorted_model(device)
     solver, s = run_sampled(m0, 1e9, every=3, max_cycles=3)

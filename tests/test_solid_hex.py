@@ -219,3 +219,34 @@ def test_tetrahedra_in_lsdyna_8_node_form_have_their_volume(tmp_path):
     sig = s.stress.numpy()
     assert np.allclose(sig[:, 0], (lam + 2 * mu) * eps, rtol=1e-4)
     assert np.allclose(sig[:, 1:3], lam * eps, rtol=1e-4) and np.abs(sig[:, 3:]).max() < 1e-6 * mu * eps
+
+
+def test_bulk_viscosity_step_is_continuous_and_not_decided_by_rounding(device):
+    """The stable step with the default bulk viscosity (Q1 1.5, Q2 0.06) against the formula
+    dt = L / (Q + sqrt(Q^2 + c^2)), Q = Q2 c + Q1 L |trD| in compression and Q2 c otherwise
+    (L = V / largest face = the 5 mm cube's edge, c the dilatational wave speed; LS-DYNA takes
+    Q = 0 outside compression, a 6% jump at trD = 0):
+    - a block at rest whose velocities carry noise of float32 rounding at 22 mm/ms (1e-5 mm/ms,
+      rates of either sign): every element steps at Q = Q2 c (1e-5: float32), whichever sign its
+      rounding has (with the sign deciding, about half took the 6% longer step);
+    - compressed and stretched at |trD| = 1e-3 c / L (uniform): Q2 c + Q1 L |trD|, and Q2 c (1e-5)."""
+    from warpcrash.solver import ExplicitSolver
+    import warp as wp
+
+    b, nids, xyz, grid = elastic_block(device, n=4, size=20.0, ihq=1)
+    model = b.finalize(device)
+    nu = 0.3
+    c = np.sqrt(E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu) * RHO))
+    L = 5.0
+    rate = 1e-3 * c / L
+    rng = np.random.default_rng(5)
+    cases = ((1e-5 * rng.standard_normal(xyz.shape), 0.0), (-(rate / 3.0) * (xyz - 10.0), -rate),
+             ((rate / 3.0) * (xyz - 10.0), rate))
+    for v, trD in cases:
+        solver = ExplicitSolver(model)
+        s = model.state()
+        wp.copy(s.v, wp.array(v, dtype=wp.vec3d, device=device))
+        wp.copy(s.dt, wp.array(np.array([1e-6, 1e-6], np.float32), dtype=float, device=device))  # (not the first cycle)
+        solver.element_forces(s)
+        Q = 0.06 * c + (1.5 * L * abs(trD) if trD < 0.0 else 0.0)
+        assert np.allclose(s.elem_dt.numpy()[:model.hex_count], L / (Q + np.sqrt(Q * Q + c * c)), rtol=1e-5), trD

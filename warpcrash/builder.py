@@ -1294,7 +1294,7 @@ class ModelBuilder:
             mt.curve = wp.array(mat_curve, dtype=int, device=d)
             mt.rate_curve = wp.array(mat_rate_curve, dtype=int, device=d)
             mt.table = wp.array(mat_table, dtype=int, device=d)
-            wp.launch(hex_setup, nh, inputs=[hex_nodes_dev, hex_part_dev, part_mat_dev, mt, x0_dev],
+            wp.launch(hex_setup, nh, inputs=[hex_nodes_dev, hex_part_dev, part_mat_dev, mt, x0_dev, float(self.controls.bulk_q2)],
                       outputs=[vol, det_min, dt_el], device=d)
         vol_h, det_h, dt_h = vol.numpy(), det_min.numpy(), dt_el.numpy()
         if nh:

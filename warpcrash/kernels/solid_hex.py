@@ -116,8 +116,12 @@ def bulk_viscosity_pressure(rho: float, L: float, c: float, trD: float, q1: floa
 
 @wp.func
 def solid_stable_dt(L: float, c: float, trD: float, q1: float, q2: float):
-    # dt = L / (Q + sqrt(Q^2 + c^2)), Q = Q2 c + Q1 L |trD| in compression (LS-DYNA theory manual)
-    Q = float(0.0)
+    # dt = L / (Q + sqrt(Q^2 + c^2)), Q = Q2 c + Q1 L |trD| in compression (LS-DYNA theory manual),
+    # Q = Q2 c otherwise (LS-DYNA: 0): the step continuous in trD. LS-DYNA's drops by 6% as an element
+    # starts to compress; at rest the sign of a rate of float32 rounding then set the step, differently
+    # in two runs whose atomic sums round differently (the truck's GPU runs parted by 2e-4 of their
+    # energy; after a 1e-9 mm nudge of its nodes 4.5e-4 on the CPU, 3e-8 with this step)
+    Q = q2 * c
     if trD < 0.0:
         Q = q2 * c + q1 * L * wp.abs(trD)
     return L / (Q + wp.sqrt(Q * Q + c * c))
@@ -130,11 +134,13 @@ def hex_setup(
     part_mat: wp.array(dtype=int),
     mats: MaterialTable,
     x: wp.array(dtype=wp.vec3d),
+    bulk_q2: float,
     vol: wp.array(dtype=float),
     det_min: wp.array(dtype=float),
     dt_elem: wp.array(dtype=float),
 ):
-    """Volume [mm^3], smallest Jacobian determinant and stable dt [ms] of each hex (model setup)."""
+    """Volume [mm^3], smallest Jacobian determinant and stable dt [ms] of each hex at rest (model
+    setup: the step mass scaling aims at)."""
     e = wp.tid()
     x0 = x[hex_nodes[e, 0]]
     P = mat83()
@@ -148,7 +154,7 @@ def hex_setup(
     det_min[e] = dm
     m = part_mat[hex_part[e]]
     c = dilatational_wave_speed(mats.params[m, P_E], mats.params[m, P_NU], mats.params[m, P_RHO])
-    dt_elem[e] = solid_stable_dt(hex_characteristic_length(P, V), c, 0.0, 0.0, 0.0)
+    dt_elem[e] = solid_stable_dt(hex_characteristic_length(P, V), c, 0.0, 0.0, bulk_q2)
 
 
 @wp.kernel
@@ -317,7 +323,4 @@ def hex_internal_forces(
     hge[e] = hge[e] + wp.float64(dHG)
     if fail_now != 0:
         failed[e] = 1
-    trD_dt = trD
-    if h <= 0.0:
-        trD_dt = -1.0e-30  # first cycle: assume compression (linear bulk viscosity) so dt does not jump later
-    elem_dt[dt_offset + e] = solid_stable_dt(Lc, c, trD_dt, bulk_q1, bulk_q2)
+    elem_dt[dt_offset + e] = solid_stable_dt(Lc, c, trD, bulk_q1, bulk_q2)
