@@ -440,9 +440,8 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
     as a graph, the nodes are moved (one plate 7 mm sideways, out of the first bounding box, all jittered 0.5 mm) and the graph
     replayed: the lists must be those of the moved nodes. (A graph of several wp.HashGrid builds
     gave every grid the last one's descriptor on CUDA: this test, run on a GPU, catches that.)
-    Both times the lists must be stored node after node (each node's first pair the exclusive
-    scan of the counts), and be the same, in the same order, when the walk over a node's cells is
-    cut among 8 threads (the GPU's CANDIDATE_LANES) as with one.
+    Both times the pairs must be stored node after node (each node's first pair the exclusive
+    scan of the counts), each node's as the broad phase found them.
     The first build has no dt yet: every segment has its largest reach (half diagonal hd +
     thickness offset + hd of motion margin). For the replay one node moves at 50 mm/ms and
     dt = 1e-3 ms, so the margin is 4 x 10 cycles x dt x 50 = 2 mm: the 2 mm segments keep their
@@ -472,11 +471,6 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
     reach = c.seg_reach.numpy()
     hd = c.seg_half_diag.numpy()
     origin = np.asarray(c.origin)
-    from warpcrash.solver import CandidatePairs
-
-    laned = ExplicitSolver(model)
-    laned._cands = [CandidatePairs(len(c.slave_nodes.numpy()), 8, device)]
-
     def check(x, reach):
         cen = (x[seg].mean(axis=1) - origin).astype(np.float32)
         p = (x[slave] - origin).astype(np.float32)
@@ -494,10 +488,8 @@ def test_broad_phase_finds_every_segment_within_reach_plain_and_replayed(device)
             got = lists[i]
             assert len(set(got)) == len(got)
             assert set(np.nonzero(must[i])[0]) <= set(got) <= set(np.nonzero(allowed[i])[0]), f"slave {i}"
-        laned.rebuild_contact(state)  # the same State, the walk cut among 8 threads per node
-        lanes8 = laned._cands[0]
-        assert np.array_equal(lanes8.count.numpy(), cn)
-        assert np.array_equal(lanes8.seg.numpy()[:cn.sum()], cp.seg.numpy()[:cn.sum()])
+        rows = cp.rows.numpy()
+        assert all(np.array_equal(lists[i], rows[i, :cn[i]]) for i in range(len(slave)))
 
     solver.rebuild_contact(state)
     check(x0, reach)

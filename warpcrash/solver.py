@@ -16,9 +16,8 @@ read, so it can be captured in a CUDA graph:
     walls    : wall_force_block_sum -> moving_wall_update       (moving rigid walls only)
 
 With contact, every NSBCS (contact_rebuild_cycles) cycles begin with the broad-phase rebuild (segment
-centroids, grid_cell_keys -> radix sort -> grid_cell_ranges; candidate_lane_counts -> candidate_totals ->
-scan -> candidate_pairs: every slave node's candidate segments as (node, segment) pairs), captured in
-the same graph; each cycle's contact is candidate_pair_penetrations -> contact_nodes_to_segments.
+centroids, grid_cell_keys -> radix sort -> grid_cell_ranges; contact_candidates -> scan -> candidate_pairs:
+every slave node's candidate segments as (segment, node) pairs), captured in the same graph; each cycle's contact is candidate_pair_penetrations -> contact_nodes_to_segments.
 """
 from __future__ import annotations
 
@@ -30,8 +29,8 @@ from .kernels.beam import BEAM_BLOCK, BEAM_CPU_POINTS, BeamSections, beam_result
 from .kernels.common import vec6
 from .kernels.constraints import (joint_pair_forces, joint_stiffness_torques, spotweld_forces, tied_force_transfer,
                                  tied_offset_forces, tied_slave_motion)
-from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, candidate_lane_counts, candidate_pair_penetrations,
-                              candidate_pairs, candidate_totals, contact_nodes_to_segments,
+from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, candidate_pair_penetrations, candidate_pairs,
+                              contact_candidates, contact_nodes_to_segments,
                               contact_overflow_nodes, grid_cell_keys, grid_cell_ranges, grid_query_radius, segment_centroids,
                               SPEED_BLOCK, SPEED_CHUNK, contact_margin_finalize, node_speed_block_max)
 from .kernels.discrete import discrete_forces
@@ -50,19 +49,17 @@ CONTACT_REBUILD_CYCLES = 10  # default broad-phase rebuild interval (NSBCS; the 
 CONTACT_CANDIDATES = 96  # segments kept per slave node at a rebuild (more: counted in contact_overflow;
 # the fine truck at rest has up to 20, the 99th percentile 11, the mean 0.94)
 CONTACT_PAIRS_PER_NODE = 16  # candidate pairs stored per slave node on average (beyond them: overflow, as above)
-CANDIDATE_LANES = 8  # GPU threads per slave node in the broad phase's walk over its cells (CPU: 1)
 
 
 class CandidatePairs:
-    """One interface's broad-phase result: per slave node its candidate count (-1: overflowed,
-    left to the grid walk every cycle), its first pair (the exclusive scan of kept) and per lane
-    of the walk its count; then the (segment, slave node) pairs in node order, a node's in cell
-    order, and each pair's penetration of this cycle [mm]."""
+    """One interface's broad-phase result: per slave node its candidates as the broad phase found
+    them (a row of CONTACT_CANDIDATES), its count (-1: overflowed, left to the grid walk every
+    cycle) and first pair (the exclusive scan of kept); then the (segment, slave node) pairs in
+    node order, a node's in cell order, and each pair's penetration of this cycle [mm]."""
 
-    def __init__(self, slaves: int, lanes: int, device):
+    def __init__(self, slaves: int, cap: int, device):
         n = max(slaves, 1)
-        self.lanes = lanes
-        self.lane_count = wp.zeros(n * lanes, dtype=int, device=device)
+        self.rows = wp.zeros((n, cap), dtype=int, device=device)
         self.count = wp.zeros(n, dtype=int, device=device)
         self.kept = wp.zeros(n, dtype=int, device=device)
         self.start = wp.zeros(n, dtype=int, device=device)
@@ -201,7 +198,7 @@ class ExplicitSolver:
             self._grids.append(segment_grid(c, model.device))
             self._centroids.append(wp.zeros(c.seg_nodes.shape[0], dtype=wp.vec3, device=model.device))
             ns = c.slave_nodes.shape[0]
-            self._cands.append(CandidatePairs(ns, CANDIDATE_LANES if wp.get_device(model.device).is_cuda else 1, model.device))
+            self._cands.append(CandidatePairs(ns, self.contact_candidate_limit, model.device))
             # the slave nodes that overflowed at the last rebuild, and how many
             self._overflowed.append((wp.zeros(ns, dtype=int, device=model.device), wp.zeros(1, dtype=int, device=model.device)))
         # the broad phase's motion margin [mm], from the largest nodal speed at each rebuild
@@ -370,14 +367,12 @@ class ExplicitSolver:
             ovf_nodes, ovf_count = self._overflowed[k]
             ovf_count.zero_()
             ovf = self.contact_overflow[k:k + 1]
-            n_sl, lanes = cs.slave_nodes.shape[0], cp.lanes
-            wp.launch(candidate_lane_counts, n_sl * lanes, inputs=[cs, g, s.x, lanes, cp.seg, cp.node], outputs=[cp.lane_count],
+            n_sl = cs.slave_nodes.shape[0]
+            wp.launch(contact_candidates, n_sl, inputs=[cs, g, s.x], outputs=[cp.rows, cp.count, cp.kept, ovf, ovf_nodes, ovf_count],
                       device=m.device)
-            wp.launch(candidate_totals, n_sl, inputs=[cp.lane_count, lanes, int(self.contact_candidate_limit)],
-                      outputs=[cp.count, cp.kept, ovf, ovf_nodes, ovf_count], device=m.device)
             wp.utils.array_scan(cp.kept, cp.start, inclusive=False)
-            wp.launch(candidate_pairs, n_sl * lanes, inputs=[cs, g, s.x, lanes, cp.lane_count, cp.start],
-                      outputs=[cp.count, ovf, ovf_nodes, ovf_count, cp.seg, cp.node], device=m.device)
+            wp.launch(candidate_pairs, n_sl, inputs=[cp.rows, cp.start], outputs=[cp.count, ovf, ovf_nodes, ovf_count, cp.seg, cp.node],
+                      device=m.device)
 
     def contact_forces(self, s: State) -> None:
         """Penalty contact forces of every interface (added to f and to the contact array fc)."""

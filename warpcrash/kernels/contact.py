@@ -377,65 +377,32 @@ def candidate_at(cs: ContactSurface, g: SegmentGrid, n: int, side: int, j: int, 
     return s
 
 
-@wp.func
-def candidate_walk(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.vec3d), i: int, lane: int, lanes: int,
-                   pair_seg: wp.array(dtype=int), pair_node: wp.array(dtype=int), at: int, write: int):
-    # lane `lane` of `lanes` of slave node i: the candidate segments in its share of the cells a
-    # ball of each size class's reach overlaps (the classes' cells in one list, cut into `lanes`
-    # consecutive runs, so that lane order is cell order); counted, and (write != 0) stored with
-    # the node at pair_seg / pair_node[at:]
+@wp.kernel
+def contact_candidates(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.vec3d),
+                       cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int), kept: wp.array(dtype=int),
+                       overflow: wp.array(dtype=int), ovf_nodes: wp.array(dtype=int), ovf_count: wp.array(dtype=int)):
+    """Broad phase, once per rebuild: the segments of every size class within that class's reach
+    of each slave node (the cells a ball of the reach overlaps), at most cand.shape[1], in cell
+    order; a node with more gets the count -1, joins the overflow list ovf_nodes[:ovf_count] (the
+    cycle walks the grid for those) and counts once in overflow (the run's total). kept (0 for
+    it) is what the exclusive scan turns into each node's first pair."""
+    i = wp.tid()
     n = cs.slave_nodes[i]
     p = wp.vec3(x[n] - cs.origin)
     hs = cs.slave_half_thick[i]
     side = slave_side_of(cs, i)
-    total = int(0)
-    for k in range(cs.class_count):
-        lo, span = grid_query_bounds(g, k, p, g.class_query[k] + hs)
-        total += span[0] * span[1] * span[2]
-    share = (total + lanes - 1) / lanes
-    u0 = lane * share
-    u1 = wp.min(u0 + share, total)
     c = int(0)
-    base = int(0)
+    cap = cand.shape[1]
     for k in range(cs.class_count):
         lo, span = grid_query_bounds(g, k, p, g.class_query[k] + hs)
-        nk = span[0] * span[1] * span[2]
-        for t in range(wp.max(u0 - base, 0), wp.min(u1 - base, nk)):
+        for t in range(span[0] * span[1] * span[2]):
             cell = query_cell(g, k, lo, span, t)
             for j in range(g.cell_start[cell], g.cell_end[cell]):
                 s = candidate_at(cs, g, n, side, j, p, hs)
                 if s >= 0:
-                    if write != 0:
-                        pair_seg[at + c] = s
-                        pair_node[at + c] = i
+                    if c < cap:
+                        cand[i, c] = s
                     c += 1
-        base += nk
-    return c
-
-
-@wp.kernel
-def candidate_lane_counts(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.vec3d), lanes: int,
-                          pair_seg: wp.array(dtype=int), pair_node: wp.array(dtype=int), lane_count: wp.array(dtype=int)):
-    """Broad phase, once per rebuild, pass 1: thread (i, lane) counts slave node i's candidate
-    segments in its share of the query cells (``lanes`` threads per node, so that a node's walk
-    over its cells is not one thread's chain of dependent loads)."""
-    t = wp.tid()
-    i = t / lanes
-    lane_count[t] = candidate_walk(cs, g, x, i, t - i * lanes, lanes, pair_seg, pair_node, 0, 0)
-
-
-@wp.kernel
-def candidate_totals(lane_count: wp.array(dtype=int), lanes: int, cap: int, cand_count: wp.array(dtype=int),
-                     kept: wp.array(dtype=int), overflow: wp.array(dtype=int), ovf_nodes: wp.array(dtype=int),
-                     ovf_count: wp.array(dtype=int)):
-    """Pass 2, per slave node: its candidate count (the sum of its lanes'). A node with more than
-    ``cap`` keeps none: count -1, it joins the overflow list ovf_nodes[:ovf_count] (the cycle
-    walks the grid for those) and counts once in overflow (the run's total); kept (0 for it) is
-    what the exclusive scan turns into each node's first pair."""
-    i = wp.tid()
-    c = int(0)
-    for lane in range(lanes):
-        c += lane_count[i * lanes + lane]
     if c > cap:
         wp.atomic_add(overflow, 0, 1)
         ovf_nodes[wp.atomic_add(ovf_count, 0, 1)] = i
@@ -445,30 +412,25 @@ def candidate_totals(lane_count: wp.array(dtype=int), lanes: int, cap: int, cand
 
 
 @wp.kernel
-def candidate_pairs(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.vec3d), lanes: int,
-                    lane_count: wp.array(dtype=int), start: wp.array(dtype=int), cand_count: wp.array(dtype=int),
+def candidate_pairs(cand: wp.array2d(dtype=int), start: wp.array(dtype=int), cand_count: wp.array(dtype=int),
                     overflow: wp.array(dtype=int), ovf_nodes: wp.array(dtype=int), ovf_count: wp.array(dtype=int),
                     pair_seg: wp.array(dtype=int), pair_node: wp.array(dtype=int)):
-    """Pass 3: thread (i, lane) stores its candidates, each with its slave node, at the node's
-    first pair start[i] plus its lower lanes' counts (the pairs in node order, a node's in cell
-    order). A node whose pairs would pass the arrays' end overflows as in pass 2 (its lane 0
-    books it)."""
-    t = wp.tid()
-    i = t / lanes
-    lane = t - i * lanes
+    """Then each node's candidates as (segment, slave node) pairs from its first pair start[i] on
+    (the pairs in node order, a node's in cell order), for the narrow phase's thread per pair. A
+    node whose pairs would pass the arrays' end overflows as above."""
+    i = wp.tid()
     c = cand_count[i]
     if c <= 0:
         return
     at = start[i]
     if at + c > pair_seg.shape[0]:
-        if lane == 0:
-            cand_count[i] = -1
-            wp.atomic_add(overflow, 0, 1)
-            ovf_nodes[wp.atomic_add(ovf_count, 0, 1)] = i
+        cand_count[i] = -1
+        wp.atomic_add(overflow, 0, 1)
+        ovf_nodes[wp.atomic_add(ovf_count, 0, 1)] = i
         return
-    for low in range(lane):
-        at += lane_count[i * lanes + low]
-    candidate_walk(cs, g, x, i, lane, lanes, pair_seg, pair_node, at, 1)
+    for j in range(c):
+        pair_seg[at + j] = cand[i, j]
+        pair_node[at + j] = i
 
 
 @wp.kernel
