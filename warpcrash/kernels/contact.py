@@ -242,7 +242,7 @@ def axis_cells(x: float, r: float, w_inv: float, d: int):
 @wp.func
 def grid_query_bounds(g: SegmentGrid, k: int, p: wp.vec3, r: float):
     # the cells of class k's grid that the ball (p, r) overlaps: the first cell and the number of
-    # cells per axis (visited by query_cell, x fastest)
+    # cells per axis (visited row by row: query_row, x fastest)
     w_inv = 1.0 / g.class_width[k]
     d = g.class_dim[k]
     x0, x1 = axis_cells(p[0], r, w_inv, d)
@@ -252,10 +252,21 @@ def grid_query_bounds(g: SegmentGrid, k: int, p: wp.vec3, r: float):
 
 
 @wp.func
-def query_cell(g: SegmentGrid, k: int, lo: wp.vec3i, span: wp.vec3i, t: int):
-    # the t-th of the query's span[0] x span[1] x span[2] cells (x fastest, then y, then z)
-    r = t / span[0]
-    return grid_cell_index(g, k, lo[0] + t % span[0], lo[1] + r % span[1], lo[2] + r / span[1])
+def query_row(g: SegmentGrid, k: int, lo: wp.vec3i, span: wp.vec3i, r: int):
+    # the r-th of the query's span[1] x span[2] rows of cells along x (y faster, then z): the flat
+    # index of the row's cell x = 0 and the row's first x (a row's cells are row + x, x wrapping
+    # at the grid's cells per axis: next_cell_x), so that no cell costs a division
+    d = g.class_dim[k]
+    row = g.class_cell0[k] + (wrap_cell(lo[2] + r / span[1], d) * d + wrap_cell(lo[1] + r % span[1], d)) * d
+    return row, wrap_cell(lo[0], d)
+
+
+@wp.func
+def next_cell_x(ix: int, d: int):
+    # the next cell along x in a row of the wrapping grid
+    if ix + 1 == d:
+        return 0
+    return ix + 1
 
 
 @wp.kernel
@@ -395,14 +406,17 @@ def contact_candidates(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.
     cap = cand.shape[1]
     for k in range(cs.class_count):
         lo, span = grid_query_bounds(g, k, p, g.class_query[k] + hs)
-        for t in range(span[0] * span[1] * span[2]):
-            cell = query_cell(g, k, lo, span, t)
-            for j in range(g.cell_start[cell], g.cell_end[cell]):
-                s = candidate_at(cs, g, n, side, j, p, hs)
-                if s >= 0:
-                    if c < cap:
-                        cand[i, c] = s
-                    c += 1
+        d = g.class_dim[k]
+        for r in range(span[1] * span[2]):
+            row, ix = query_row(g, k, lo, span, r)
+            for _x in range(span[0]):
+                for j in range(g.cell_start[row + ix], g.cell_end[row + ix]):
+                    s = candidate_at(cs, g, n, side, j, p, hs)
+                    if s >= 0:
+                        if c < cap:
+                            cand[i, c] = s
+                        c += 1
+                ix = next_cell_x(ix, d)
     if c > cap:
         wp.atomic_add(overflow, 0, 1)
         ovf_nodes[wp.atomic_add(ovf_count, 0, 1)] = i
@@ -586,13 +600,16 @@ def overflow_node_force(cs: ContactSurface, g: SegmentGrid, cf: ContactFields, i
     p = wp.vec3(xn - cs.origin)
     for k in range(cs.class_count):
         lo, span = grid_query_bounds(g, k, p, g.class_query[k] + hs)
-        for t in range(span[0] * span[1] * span[2]):
-            cell = query_cell(g, k, lo, span, t)
-            for j in range(g.cell_start[cell], g.cell_end[cell]):
-                s = candidate_at(cs, g, n, side, j, p, hs)
-                if s >= 0:
-                    best, best_pen, best_nrm, best_w = nearer_segment(cs, cf, s, xn, hs, best, best_pen, best_nrm,
-                                                                      best_w)
+        d = g.class_dim[k]
+        for r in range(span[1] * span[2]):
+            row, ix = query_row(g, k, lo, span, r)
+            for _x in range(span[0]):
+                for j in range(g.cell_start[row + ix], g.cell_end[row + ix]):
+                    s = candidate_at(cs, g, n, side, j, p, hs)
+                    if s >= 0:
+                        best, best_pen, best_nrm, best_w = nearer_segment(cs, cf, s, xn, hs, best, best_pen, best_nrm,
+                                                                          best_w)
+                ix = next_cell_x(ix, d)
     contact_response(cs, cf, i, n, h, best, best_pen, best_nrm, best_w)
 
 
