@@ -4,7 +4,7 @@ read, so it can be captured in a CUDA graph:
     forces   : clear f; hex_internal_forces; discrete_forces     (f^n, element dt)
                shell_bt_forces; beam_section_kinematics -> beam_section_stress
                (per section point) -> beam_resultant_forces
-    contact  : contact_nodes_to_segments; contact_overflow_nodes (penalty, per slave node)
+    contact  : candidate_pair_penetrations -> contact_nodes_to_segments; contact_overflow_nodes (penalty, per slave node)
     joints   : joint_pair_forces; spotweld_forces                (penalty pairs)
                tied_offset_forces                                (penalty ties, _OFFSET)
                tied_force_transfer                               (tied slaves' forces to their segments)
