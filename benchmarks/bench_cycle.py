@@ -129,17 +129,19 @@ def copy_bandwidth(device: str) -> float:
     return 2 * n * 4 * reps / (time.perf_counter() - t0)
 
 
-def time_stages(solver, s, device: str, cycles: int) -> dict:
+def time_stages(solver, s, device: str, cycles: int, rebuild_rate: float = 0.0) -> dict:
     """Per-stage device time [us/cycle]. CUDA: each stage captured alone as a graph of ``cycles``
     repetitions and timed by device events around its replay (so launch overhead counts as in the
-    captured cycle, not as uncaptured gaps). CPU: wall clock of plain calls."""
+    captured cycle, not as uncaptured gaps). CPU: wall clock of plain calls. The broad phase
+    (rebuild_contact) is scaled by ``rebuild_rate``, the rebuilds per cycle measured in the run;
+    its check (contact_rebuild_check) runs every cycle."""
     stages = {"elements": solver.element_forces, "contact": solver.contact_forces, "time_step": solver.time_step,
               "nodes": solver.node_update}
     scale = {}
-    if solver.model.contacts:  # the broad phase runs once every solver.contact_rebuild_cycles (NSBCS) cycles
-
+    if solver.model.contacts:
         stages["broad"] = solver.rebuild_contact
-        scale = {"broad": 1.0 / solver.contact_rebuild_cycles}
+        stages["check"] = solver.contact_rebuild_check
+        scale = {"broad": rebuild_rate}
     if solver.model.rigid_count or solver.model.joint_pair_count or solver.model.weld_count:
         stages["constraints"] = lambda st: (solver.constraint_forces(st), solver.rigid_bodies(st))
     dev = wp.get_device(device)
@@ -170,7 +172,7 @@ def time_graph(fn, reps: int, dev) -> float:
 
 def kernel_profile(solver, s, cycles: int) -> list:
     """Device us per cycle of every kernel, from Warp's CUDA activity timing over ``cycles``
-    uncaptured cycles (the contact rebuild every NSBCS cycles, as in the run); sorted,
+    uncaptured cycles (the broad phase at the first and when due, as in the run); sorted,
     largest first. Kernel times only: the gaps between uncaptured launches are not in them."""
     import re
 
@@ -178,9 +180,7 @@ def kernel_profile(solver, s, cycles: int) -> list:
     wp.synchronize()
     wp.timing_begin(cuda_filter=wp.TIMING_KERNEL | wp.TIMING_MEMSET)
     for c in range(cycles):
-        if solver.model.contacts and c % solver.contact_rebuild_cycles == 0:
-            solver.rebuild_contact(s)
-        solver.step(s)
+        solver.step(s, rebuild_contact=True if c == 0 else None)
     res = wp.timing_end()
     tot = {}
     for r in res:
@@ -278,11 +278,13 @@ def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex",
             solver.advance(s, 2000)
     wp.synchronize_device(device)
     with ModuleLoads() as loads:  # after the warm-up nothing may compile or load again
+        r0 = int(solver.contact_rebuilds.numpy()[0])
         t0 = time.perf_counter()
         solver.advance(s, cycles)
         wp.synchronize_device(device)
         us = 1e6 * (time.perf_counter() - t0) / cycles
-        st = time_stages(solver, s, device, max(cycles // 10, 5))
+        rate = (int(solver.contact_rebuilds.numpy()[0]) - r0) / cycles  # broad phases per cycle in the timed run
+        st = time_stages(solver, s, device, max(cycles // 10, 5), rate)
         prof = kernel_profile(solver, s, max(cycles // 10, 5)) if kernels and cuda else []
         branches = branch_times(solver, s) if kernels else []
     floor_bytes = BYTES_PER_HEX * model.hex_count + BYTES_PER_NODE * model.node_count
@@ -291,7 +293,7 @@ def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex",
     return dict(
         elements=model.element_count, nodes=model.node_count, us=us, ecps=model.element_count / (us * 1e-6),
         stages=st, mem=state_bytes(model, s), floor=floor_us, dt=float(s.dt.numpy()[1]),
-        overflow=int(solver.contact_overflow.numpy().sum()), nsbcs=solver.contact_rebuild_cycles, kernels=prof, branches=branches, loads=loads.count,
+        overflow=int(solver.contact_overflow.numpy().sum()), nsbcs=solver.contact_rebuild_cycles, rebuilds=rate * cycles, kernels=prof, branches=branches, loads=loads.count,
     )
 
 
@@ -324,7 +326,7 @@ def main():
                    help="shell stages: one thread per shell (fused), three launches (split; kind printed with /s), or both")
     p.add_argument("--concurrent", default="on", choices=["on", "off", "both"],
                    help="GPU: the force sources on streams of their own (on), one after another (off; kind printed with /1), or both")
-    p.add_argument("--nsbcs", default="0", help="contact models: broad-phase rebuild intervals to time, e.g. 10,40 (0: the model's)")
+    p.add_argument("--nsbcs", default="0", help="contact models: NSBCS values to time (cycles of motion the broad phase's margin covers), e.g. 10,40 (0: the model's)")
     a = p.parse_args()
     dev = a.device
     cuda = wp.get_device(dev).is_cuda
@@ -339,8 +341,8 @@ def main():
             print(f"  the truck (20k elements): {captured_equals_uncaptured(dev, 20000, 300, build_truck):.2e}; "
                   f"both serial {captured_equals_uncaptured(dev, 20000, 300, build_truck, (False, False)):.2e}; "
                   f"both concurrent {captured_equals_uncaptured(dev, 20000, 300, build_truck, (True, True)):.2e}")
-    print("stage columns: device us per cycle of each stage captured alone (broad = rebuild / NSBCS)")
-    print(f"{'kind':>7} {'elements':>9} {'nodes':>9} {'us/cycle':>9} {'elem-cyc/s':>11} {'elem':>6} {'cont':>6} {'broad':>6} {'dt':>5} {'node':>6} {'cons':>5} {'mem MB':>7} {'floor us':>8} {'x floor':>7}")
+    print("stage columns: device us per cycle of each stage captured alone (broad = a rebuild x the rebuilds per cycle of the timed run; chk = its trigger, every cycle)")
+    print(f"{'kind':>7} {'elements':>9} {'nodes':>9} {'us/cycle':>9} {'elem-cyc/s':>11} {'elem':>6} {'cont':>6} {'broad':>6} {'chk':>5} {'dt':>5} {'node':>6} {'cons':>5} {'mem MB':>7} {'floor us':>8} {'x floor':>7}")
     paths = {"fused": [False], "split": [True], "both": [False, True]}[a.shells]
     modes = {"on": [True], "off": [False], "both": [True, False]}[a.concurrent]
     for kind in a.kinds.split(","):
@@ -351,9 +353,9 @@ def main():
             st = r["stages"]
             ratio = r["us"] / r["floor"] if math.isfinite(r["floor"]) else float("nan")
             print(f"{kind + ('/s' if split else '') + ('' if conc else '/1'):>7} {r['elements']:9d} {r['nodes']:9d} {r['us']:9.1f} {r['ecps']:11.3e} {st['elements']:6.1f} "
-                  f"{st.get('contact', 0.0):6.1f} {st.get('broad', 0.0):6.1f} {st['time_step']:5.1f} {st['nodes']:6.1f} "
+                  f"{st.get('contact', 0.0):6.1f} {st.get('broad', 0.0):6.1f} {st.get('check', 0.0):5.1f} {st['time_step']:5.1f} {st['nodes']:6.1f} "
                   f"{st.get('constraints', 0.0):5.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}"
-                  f"   (dt {1e3 * r['dt']:.3g} us, NSBCS {r['nsbcs']}, contact overflow {r['overflow']}, module loads after warm-up {r['loads']})", flush=True)
+                  f"   (dt {1e3 * r['dt']:.3g} us, NSBCS {r['nsbcs']}, broad phases in the timed run {r['rebuilds']:.0f}, contact overflow {r['overflow']}, module loads after warm-up {r['loads']})", flush=True)
             for label, ends in r["branches"]:
                 print(f"      branches ({label}) end at, us into the captured cycle: "
                       + ", ".join(f"{name} {t:.1f}" for name, t in ends))

@@ -49,9 +49,7 @@ def main():
     print(f"profiling {a.cycles} plain cycles of {model.element_count} elements from t = {float(s.time.numpy()[0]):.4f} ms",
           flush=True)
     for c in range(a.cycles):
-        if model.contacts and c % solver.contact_rebuild_cycles == 0:
-            solver.rebuild_contact(s)
-        solver.step(s)
+        solver.step(s, rebuild_contact=True if c == 0 else None)  # the broad phase at the first, then when due
     wp.synchronize()
     if prof:
         prof.cuProfilerStop()

@@ -61,9 +61,9 @@ def test_captured_run_equals_uncaptured(name, device):
 @pytest.mark.parametrize("name", list(BUILDS))
 def test_cycle_equals_its_stages_one_after_another(name, device):
     """ExplicitSolver.step (the force sources as tasks: concurrent graph branches on a GPU; contact
-    and pressure reading the failure flags copied as the cycle starts; the broad phase inside the
-    contact's task; the joint-stiffness torques before dt) against the public stages called one
-    after another (rebuild_contact every NSBCS cycles, element_forces, contact_forces,
+    and pressure reading the failure flags copied as the cycle starts; the broad phase, when due,
+    inside the contact's task; the joint-stiffness torques before dt) against the public stages
+    called one after another (update_contact_candidates, element_forces, contact_forces,
     constraint_forces, time_step, rigid_bodies, node_update): the same state, bit for bit on the
     CPU (the same launches in the same order), to 1e-6 of the energies on a GPU (the order of
     atomic sums), through a weld failure and pressure, contact with friction, joints and bodies."""
@@ -71,12 +71,11 @@ def test_cycle_equals_its_stages_one_after_another(name, device):
     for staged in (False, True):
         m, solver, s = fresh(name, device)
         for c in range(1500):
-            first = c % solver.contact_rebuild_cycles == 0
             if not staged:
-                solver.step(s, rebuild_contact=first)
+                solver.step(s)
                 continue
-            if m.contacts and first:
-                solver.rebuild_contact(s)
+            if m.contacts:
+                solver.update_contact_candidates(s)
             for stage in (solver.element_forces, solver.contact_forces, solver.constraint_forces, solver.time_step,
                           solver.rigid_bodies, solver.node_update):
                 stage(s)

@@ -534,16 +534,59 @@ def test_broad_phase_margin_covers_prescribed_motion_that_has_not_started():
     assert abs(solver.contact_margin.numpy()[0] - 4.0 * 10 * 1e-3 * 50.0) < 1e-5
 
 
+@pytest.mark.parametrize("v_rel, clamp", [(200.0, "one half diagonal"), (3.7, "floor")])
+def test_broad_phase_rebuilds_when_the_relative_motion_uses_up_the_margin(v_rel, clamp):
+    """Two elastic plates 30 mm apart (no contact), both moving at 10 mm/ms along x (a translation
+    the candidates do not care about) and the upper one also closing at v_rel in z: every cycle's
+    displacements since the last rebuild bound any two contact nodes' relative motion by
+    D = |max d - min d| = k v_rel dt after k cycles (dt constant: rigid motion, no strain), and the
+    candidates cover a relative motion up to m = clamp(4 NSBCS dt v_max, 0.2 hd, hd) (hd: the
+    segments' half diagonal). So, after the two start-up rebuilds (the first one has no dt yet),
+    the broad phase runs every ceil(m / (v_rel dt)) cycles: at 200 mm/ms m is clamped at one half
+    diagonal, at 3.7 mm/ms at the floor; exact integers (the ratio is kept away from an integer)."""
+    from warpcrash.solver import ExplicitSolver
+
+    b = wc.ModelBuilder()
+    b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
+    a = plate(b, 1, 4, 20.0, 0.0, 1, 1)
+    c = plate(b, 2, 4, 20.0, 30.0, 1000, 1000)
+    b.set_initial_velocity(list(a.ravel()), (10.0, 0.0, 0.0))
+    b.set_initial_velocity(list(c.ravel()), (10.0, 0.0, -v_rel))
+    b.add_contact(1, "single_surface", parts=[1, 2])
+    model = b.finalize("cpu")
+    solver = ExplicitSolver(model)
+    s = model.state()
+    solver.advance(s, 3)
+    assert int(solver.contact_rebuilds.numpy()[0]) == 3  # the warm-up and cycles 1, 2 (no dt before)
+    dt = float(s.dt.numpy()[1])
+    hd = float(model.contacts[0].seg_half_diag.numpy().min())
+    assert np.allclose(model.contacts[0].seg_half_diag.numpy(), hd)
+    v_max = float(np.hypot(10.0, v_rel))
+    m = float(np.clip(4.0 * 10 * dt * v_max, 0.2 * hd, hd))
+    assert m == {"one half diagonal": hd, "floor": 0.2 * hd}[clamp]
+    ratio = m / (v_rel * dt)
+    assert abs(ratio - round(ratio)) > 0.05
+    every = int(np.ceil(ratio))
+    counts = []
+    for _ in range(4 * every):
+        solver.step(s)
+        counts.append(int(solver.contact_rebuilds.numpy()[0]))
+    assert float(s.dt.numpy()[1]) == dt
+    # the rebuild at cycle 2 measured from its positions, the next ones every `every` cycles from
+    # it (the loop's first cycle is cycle 4: counts[j] is after cycle j + 4)
+    rebuilt = np.nonzero(np.diff([3] + counts))[0] + 2  # the rebuilds' cycles counted from cycle 2
+    assert np.array_equal(rebuilt, every * np.arange(1, len(rebuilt) + 1)) and len(rebuilt) == 4
+
+
 def test_rebuild_interval_nsbcs_changes_the_candidates_not_the_result(tmp_path):
-    """*CONTROL_CONTACT NSBCS (cycles between broad-phase rebuilds): two plates closing at 50 m/s
+    """*CONTROL_CONTACT NSBCS (the motion margin covers NSBCS cycles at the largest speed; the
+    broad phase runs when the measured relative motion uses it up): two plates closing at 50 m/s
     under single surface contact (contact force on: sliding energy > 0) give the same state, to
-    float32 rounding, with a rebuild every cycle and every N. N and the gap are chosen so that the
-    motion margin is needed: the plates close by c = 6 mm per N cycles, more than a segment's reach
-    without its margin (half diagonal + thickness offsets); the rebuild before contact sees them
-    6.5 mm apart, beyond the reach with the smallest margin (1.2 half diagonals + 1 mm) and within
-    the reach with the margin this speed asks for (2 half diagonals + 1 mm), and the next rebuild
-    comes after they touch. NSBCS travels through a deck round trip; a negative one is refused
-    naming the keyword."""
+    float32 rounding, with a rebuild forced every cycle and with NSBCS = N, rebuilt when due. N
+    is chosen so that the margin matters: the plates close by 6 mm per N cycles, more than a
+    segment's reach without its margin (half diagonal + thickness offsets), so the margin asked
+    for is clamped at one half diagonal and a rebuild comes only every half diagonal of closing.
+    NSBCS travels through a deck round trip; a negative one is refused naming the keyword."""
     from warpcrash.io.keyword import read, write
     from warpcrash.io.results import energy_snapshot
 
@@ -580,13 +623,18 @@ def test_rebuild_interval_nsbcs_changes_the_candidates_not_the_result(tmp_path):
         solver = wc.ExplicitSolver(model)
         assert solver.contact_rebuild_cycles == nsbcs
         s = model.state()
-        solver.advance(s, 1000)
+        if nsbcs == 1:
+            for _ in range(1000):
+                solver.step(s, rebuild_contact=True)
+        else:
+            solver.advance(s, 1000)
+            assert 3 < int(solver.contact_rebuilds.numpy()[0]) < 50  # (14: a rebuild per half diagonal of relative motion)
         states.append((s.x.numpy().copy(), s.v.numpy().copy(), energy_snapshot(model, s).sliding))
     assert abs(states[0][2]) > 0.0
-    # the narrow phase takes the slave nodes in order of their candidate count, which NSBCS changes,
-    # so the contact forces reach the nodes in another order: float32 rounding only (a node missing
-    # its segment for part of an interval would change its speed by the penalty force's impulse,
-    # orders more: without the motion margin the plates meet 0.5 mm too deep)
+    # another candidate list may sum a node's contact forces in another order: float32 rounding
+    # only (a node missing its segment for part of an interval would change its speed by the
+    # penalty force's impulse, orders more: without the motion margin the plates meet 0.5 mm too
+    # deep)
     assert np.abs(states[0][0] - states[1][0]).max() < 1e-5
     assert np.abs(states[0][1] - states[1][1]).max() < 1e-5 * np.abs(states[0][1]).max()
     write(plates(25, 4.0), str(tmp_path / "n.k"))

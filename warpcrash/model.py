@@ -75,10 +75,12 @@ class Controls:
     penalty force, stiffness RWPNAL x RW_PENALTY m / dt^2 per node (kernels/rigid_wall.py); 0, they
     pass through them, as LS-DYNA's constraint method ignores rigid-body nodes."""
     contact_rebuild_cycles: int = 10
-    """NSBCS (*CONTROL_CONTACT card 2): cycles between contact broad-phase rebuilds [-]. The
-    candidates' reach grows with it (margin 4 x NSBCS x dt x the largest speed) up to the grid's
-    cell (one half diagonal of the largest segment of a size class): beyond that a node can move
-    past its candidates between two rebuilds, the trade LS-DYNA's bucket-sort interval makes too."""
+    """NSBCS (*CONTROL_CONTACT card 2): cycles of motion at the largest speed that the contact
+    candidates' motion margin covers [-] (margin 4 x NSBCS x dt x the largest speed, between 0.2
+    and 1 half diagonal of each segment). LS-DYNA sorts every NSBCS cycles; here the broad phase
+    runs when the contact nodes' measured relative motion since the last one reaches the smallest
+    segment's margin (solver.update_contact_candidates), so no node moves past its candidates
+    whatever its speed does, and a model that only translates is not sorted again."""
 
 
 @dataclass

@@ -144,6 +144,8 @@ def simulate(model: Model, out_dir: str, end_time: float | None = None, progress
         "message": message,
         "units": vars(model.units),
     }
+    if model.contacts:
+        summary["contact_rebuilds"] = int(solver.contact_rebuilds.numpy()[0])  # broad phases run (when the motion asked)
     overflow = solver.contact_overflow.numpy()[: len(model.contacts)]
     if overflow.any():  # a slave node had more candidate segments than the broad phase keeps
         summary["contact_candidate_overflow"] = {int(c.cid): int(n) for c, n in zip(model.contacts, overflow)}

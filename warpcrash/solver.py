@@ -15,9 +15,12 @@ read, so it can be captured in a CUDA graph:
                tied_slave_motion                                 (tied slaves at their segment points)
     walls    : wall_force_block_sum -> moving_wall_update       (moving rigid walls only)
 
-With contact, every NSBCS (contact_rebuild_cycles) cycles begin with the broad-phase rebuild (segment
-centroids, grid_cell_keys -> radix sort -> grid_cell_ranges; contact_candidates -> scan -> candidate_pairs:
-every slave node's candidate segments as (segment, node) pairs), captured in the same graph; each cycle's contact is candidate_pair_penetrations -> contact_nodes_to_segments.
+With contact, each cycle's contact task begins with update_contact_candidates: contact_motion_block_bounds
+-> contact_rebuild_due (the contact nodes' relative motion since the last rebuild against the
+candidates' motion margin) -> wp.capture_if (a conditional graph node) -> the broad-phase rebuild
+(segment centroids, grid_cell_keys -> radix sort -> grid_cell_ranges; contact_candidates -> scan ->
+candidate_pairs: every slave node's candidate segments as (segment, node) pairs); then
+candidate_pair_penetrations -> contact_nodes_to_segments.
 """
 from __future__ import annotations
 
@@ -32,7 +35,8 @@ from .kernels.constraints import (joint_pair_forces, joint_stiffness_torques, sp
 from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, candidate_pair_penetrations, candidate_pairs,
                               contact_candidates, contact_nodes_to_segments,
                               contact_overflow_nodes, grid_cell_keys, grid_cell_ranges, grid_query_radius, segment_centroids,
-                              SPEED_BLOCK, SPEED_CHUNK, contact_margin_finalize, node_speed_block_max)
+                              SPEED_BLOCK, SPEED_CHUNK, contact_margin_finalize, contact_motion_block_bounds,
+                              contact_motion_reference, contact_rebuild_due, node_speed_block_max)
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import (SHELL_BLOCK, SHELL_CPU_POINTS, ShellSections, shell_bt_forces, shell_point_stresses, shell_rates,
                                shell_resultant_forces, shell_section_kinematics)
@@ -170,7 +174,8 @@ class ExplicitSolver:
         self.model = model
         n = max(model.element_count, 1)
         self.dt_partial = wp.zeros((n + DT_CHUNK - 1) // DT_CHUNK, dtype=float, device=model.device)  # one per block
-        self._graphs: dict[tuple[int, int, int], tuple[State, wp.Graph]] = {}  # (id(State), chunks, cycles)
+        self._graphs: dict[tuple[int, int], tuple[State, wp.Graph]] = {}  # (id(State), cycles)
+        self._warm = False  # a broad phase has run uncaptured (advance)
         self._moving_walls = bool(len(model.wall_ids)) and bool((model.wall_mass.numpy() > 0.0).any())
         self._surfaces = [contact_surface(c) for c in model.contacts]  # per interface: its ContactSurface
         self._grids = []  # per interface: its SegmentGrid
@@ -203,7 +208,19 @@ class ExplicitSolver:
             self._overflowed.append((wp.zeros(ns, dtype=int, device=model.device), wp.zeros(1, dtype=int, device=model.device)))
         # the broad phase's motion margin [mm], from the largest nodal speed at each rebuild
         self._speed_partial = wp.zeros((model.node_count + SPEED_CHUNK - 1) // SPEED_CHUNK, dtype=float, device=model.device)
-        self.contact_margin = wp.zeros(1, dtype=float, device=model.device)
+        self.contact_margin = wp.full(1, -1.0, dtype=float, device=model.device)  # (-1: no rebuild yet)
+        # the rebuild's trigger: the contact nodes' displacements since the last one (contact_rebuild_due)
+        nodes = np.unique(np.concatenate([np.zeros(0, np.int32)] + [c.slave_nodes.numpy() for c in model.contacts]
+                                         + [c.seg_nodes.numpy().ravel() for c in model.contacts]))
+        nodes = nodes[nodes >= 0].astype(np.int32)  # (a triangle's fourth node may be -1)
+        self._motion_nodes = wp.array(nodes, dtype=int, device=model.device)
+        self._motion_ref = wp.zeros(len(nodes), dtype=wp.vec3d, device=model.device)
+        nb = max((len(nodes) + SPEED_CHUNK - 1) // SPEED_CHUNK, 1)
+        self._motion_lo = wp.zeros(nb, dtype=wp.vec3, device=model.device)
+        self._motion_hi = wp.zeros(nb, dtype=wp.vec3, device=model.device)
+        self._hd_min = float(min((c.seg_half_diag.numpy().min() for c in model.contacts if c.seg_half_diag.shape[0]), default=0.0))
+        self._rebuild_due = wp.zeros(1, dtype=wp.int32, device=model.device)
+        self.contact_rebuilds = wp.zeros(1, dtype=int, device=model.device)  # broad-phase rebuilds so far
         self._prescribed_speed = prescribed_speed_bound(model) if model.contacts else 0.0
         # per interface: slave nodes that had more candidates than CONTACT_CANDIDATES (summed over rebuilds)
         self.contact_overflow = wp.zeros(max(len(model.contacts), 1), dtype=int, device=model.device)
@@ -229,8 +246,9 @@ class ExplicitSolver:
 
     def _run_tasks(self, s: State, tasks: list) -> None:
         """Run independent stages: on a GPU each on a stream of its own, forked from and joined
-        back to the device's current stream (branches of a graph being captured); otherwise one
-        after another."""
+        back to the device's current stream (branches of a graph being captured), but the
+        contact's on that stream itself, after the fork (its conditional rebuild, wp.capture_if,
+        must be on the stream the capture began on); otherwise one after another."""
         if not self.concurrent:
             for fn in tasks:
                 fn(s)
@@ -238,11 +256,18 @@ class ExplicitSolver:
         main = wp.get_stream(self.model.device)
         if self._fork_event is not None:  # (benchmarks: a timing event at the fork)
             main.record_event(self._fork_event)
+        on_main = []
         for fn, st, ev in zip(tasks, self._streams, self._events):
+            if fn in (self._contact_interfaces, self._update_and_contact, self._rebuild_and_contact):
+                on_main.append((fn, ev))
+                continue
             st.wait_stream(main)
             with wp.ScopedStream(st, sync_enter=False):
                 fn(s)
             st.record_event(ev)
+        for fn, ev in on_main:
+            fn(s)
+            main.record_event(ev)
         for ev in self._events[:len(tasks)]:
             main.wait_event(ev)
 
@@ -345,11 +370,30 @@ class ExplicitSolver:
                             inputs=[b, m.mats, s.x, s.dt, rates, lm, s.bm_e2, s.bm_stress, s.bm_eps_p, work],
                             outputs=[s.bm_torque, s.bm_ie, s.bm_failed, s.f, s.moment], block_dim=BEAM_BLOCK, device=m.device)
 
-    def rebuild_contact(self, s: State) -> None:
-        """Broad phase (every contact_rebuild_cycles = NSBCS cycles): the segments sorted into their size
-        class's grid cells by centroid, then each slave node's candidate segments within the
-        reach, which the cycles until the next rebuild test."""
+    def update_contact_candidates(self, s: State) -> None:
+        """The broad phase when it is due (a conditional graph node when captured): when the contact
+        nodes' relative motion since the last rebuild may have used up the candidates' motion
+        margin (contact_rebuild_due), or before the first one."""
+        self.contact_rebuild_check(s)
+        wp.capture_if(self._rebuild_due, on_true=self.rebuild_contact, s=s)
+
+    def contact_rebuild_check(self, s: State) -> None:
+        """Whether the broad phase is due (contact_rebuild_due), into a device flag."""
         m = self.model
+        nb = self._motion_lo.shape[0]
+        wp.launch_tiled(contact_motion_block_bounds, dim=[nb], inputs=[s.x, self._motion_ref, self._motion_nodes],
+                        outputs=[self._motion_lo, self._motion_hi], block_dim=SPEED_BLOCK, device=m.device)
+        wp.launch_tiled(contact_rebuild_due, dim=[1], inputs=[self._motion_lo, self._motion_hi, self.contact_margin, self._hd_min],
+                        outputs=[self._rebuild_due], block_dim=SPEED_BLOCK, device=m.device)
+
+    def rebuild_contact(self, s: State) -> None:
+        """Broad phase (when the motion since the last one asks for it: update_contact_candidates):
+        the segments sorted into their size class's grid cells by centroid, then each slave node's
+        candidate segments within the reach (size + thickness offsets + the motion margin, which
+        covers NSBCS cycles at the largest speed), which the cycles until the next rebuild test."""
+        m = self.model
+        wp.launch(contact_motion_reference, self._motion_nodes.shape[0], inputs=[s.x, self._motion_nodes],
+                  outputs=[self._motion_ref, self.contact_rebuilds], device=m.device)
         nb = self._speed_partial.shape[0]
         wp.launch_tiled(node_speed_block_max, dim=[nb], inputs=[s.v, m.node_count], outputs=[self._speed_partial],
                         block_dim=SPEED_BLOCK, device=m.device)
@@ -382,6 +426,10 @@ class ExplicitSolver:
 
     def _rebuild_and_contact(self, s: State) -> None:
         self.rebuild_contact(s)
+        self._contact_interfaces(s)
+
+    def _update_and_contact(self, s: State) -> None:
+        self.update_contact_candidates(s)
         self._contact_interfaces(s)
 
     def _contact_interfaces(self, s: State) -> None:
@@ -516,15 +564,17 @@ class ExplicitSolver:
                             outputs=[s.wall_disp, s.wall_vel, s.wall_work, s.wall_pending, s.wall_ke],
                             block_dim=WALL_BLOCK, device=m.device)
 
-    def step(self, s: State, rebuild_contact: bool = False) -> None:
+    def step(self, s: State, rebuild_contact: bool | None = None) -> None:
         """One cycle, in place: forces at t, dt, a = F/m, v at t+dt/2, x at t+dt. The force
         sources run as concurrent branches on a GPU (_force_tasks), in this order on the CPU.
-        rebuild_contact: the broad phase first, in the contact's branch (it reads x, v and dt as
-        the cycle starts, which no force source changes), so that it runs beside the elements."""
+        rebuild_contact: None, the broad phase when it is due (update_contact_candidates); True,
+        always; False, never. It runs first in the contact's task (it reads x, v and dt as the
+        cycle starts, which no force source changes), beside the elements."""
         self._clear_forces(s)
         tasks = self._force_tasks
-        if rebuild_contact and self.model.contacts:
-            tasks = [self._rebuild_and_contact if fn == self._contact_interfaces else fn for fn in tasks]
+        if rebuild_contact is not False and self.model.contacts:
+            contact = self._rebuild_and_contact if rebuild_contact else self._update_and_contact
+            tasks = [contact if fn == self._contact_interfaces else fn for fn in tasks]
         self._run_tasks(s, tasks)
         self._tie_transfer(s)  # last: the tied slaves' whole force to their segments
         self.time_step(s)
@@ -537,39 +587,38 @@ class ExplicitSolver:
     def advance(self, s: State, cycles: int, use_graph: bool | None = None) -> None:
         """Run ``cycles`` cycles with no host synchronisation, as captured graphs (one per State and
         block size, replayed): CUDA graphs on a GPU; on the CPU Warp records the launches and replays
-        them in C++, the same results without the per-launch Python cost (~25% of a truck cycle). With contact the unit is a chunk: up to contact_rebuild_cycles (NSBCS) cycles, the first
-        with the broad-phase rebuild (in its contact branch), the rebuild captured with its cycles."""
+        them in C++, the same results without the per-launch Python cost (~25% of a truck cycle). With
+        contact each cycle begins with its conditional broad phase (update_contact_candidates), a
+        conditional graph node."""
         dev = wp.get_device(self.model.device)
         self._failed_at_start(s)  # (allocated here, not inside a capture)
         if use_graph is None:
             use_graph = True  # CUDA graphs on a GPU; Warp records and replays the launches in C++ on the CPU
-        chunk = self.contact_rebuild_cycles if self.model.contacts else 1
-        full, rest = divmod(cycles, chunk)
-        block = max(64 // chunk, 1) if self.model.contacts else 64  # chunks per graph, halved down to what is left
-        while full > 0:
-            while block > full:
+        if self.model.contacts and not self._warm:
+            # the first broad phase uncaptured (captured runs or not: the same sequence), so that
+            # the radix sort's and the scan's temporary buffers exist: a conditional graph node's
+            # body may allocate nothing
+            self.rebuild_contact(s)
+            self._warm = True
+        block = 64  # cycles per graph, halved down to what is left
+        while cycles > 0:
+            while block > cycles:
                 block //= 2
-            self._run_block(s, block, chunk, use_graph, dev)
-            full -= block
-        if rest:
-            self._run_block(s, 1, rest, use_graph, dev)
+            self._run_block(s, block, use_graph, dev)
+            cycles -= block
 
-    def _chunk(self, s: State, cycles: int) -> None:
-        for c in range(cycles):
-            self.step(s, rebuild_contact=c == 0)
-
-    def _run_block(self, s: State, chunks: int, cycles: int, use_graph: bool, dev) -> None:
-        """``chunks`` chunks of ``cycles`` cycles, replayed from a graph captured at first use."""
+    def _run_block(self, s: State, cycles: int, use_graph: bool, dev) -> None:
+        """``cycles`` cycles, replayed from a graph captured at first use."""
         if not use_graph:
-            for _ in range(chunks):
-                self._chunk(s, cycles)
+            for _ in range(cycles):
+                self.step(s)
             return
-        key = (id(s), chunks, cycles)
+        key = (id(s), cycles)
         owner, g = self._graphs.get(key, (None, None))
         if owner is not s:  # first use, or another State that took a freed one's id
             with wp.ScopedCapture(device=dev) as cap:
-                for _ in range(chunks):
-                    self._chunk(s, cycles)
+                for _ in range(cycles):
+                    self.step(s)
             g = cap.graph
             self._graphs[key] = (s, g)  # the State stays alive while its graph may be replayed
         wp.capture_launch(g)

@@ -1371,7 +1371,8 @@ def _rigidwall_geometric(c: Ctx) -> None:
 def _control_contact(c: Ctx) -> None:
     """*CONTROL_CONTACT card 1 SLSFAC: the SOFT = 0 penalty scale of every contact (default 0.1), RWPNAL:
     > 0 the rigid-body nodes meet the rigid walls by a penalty (0: they pass them, LS-DYNA's default);
-    card 2 NSBCS: cycles between the broad-phase rebuilds (default 10), SSTHK: 0 caps a single
+    card 2 NSBCS: cycles of motion the broad phase's margin covers (default 10; it runs again
+    when the measured motion uses the margin up), SSTHK: 0 caps a single
     surface's shell contact thickness at 0.4 x the shortest edge."""
     if c.cards:
         slsfac, rwpnal = c.floats(0, ["slsfac", "rwpnal"])

@@ -3,11 +3,14 @@
 decay from static to dynamic, viscous normal damping (VDC).
 
 Broad phase: a uniform hashed grid per segment size class over the segment centroids (SegmentGrid:
-cell keys, a radix sort, cell ranges), rebuilt every NSBCS cycles (solver.contact_rebuild_cycles, default 10) inside the
-captured cycle; each query reaches (segment size / 2 + contact thickness + margin), the margin
-4 x NSBCS x dt x the largest nodal (or prescribed) speed at the rebuild (two nodes closing, and
-a factor 2 for speeds and dt growing until the next rebuild), kept between 0.2 and 1 half
-diagonal of the segment (the grid's cells are sized for the largest). Our own grid,
+cell keys, a radix sort, cell ranges); each query reaches (segment size / 2 + contact thickness +
+margin), the margin 4 x NSBCS x dt x the largest nodal (or prescribed) speed at the rebuild (two
+nodes closing, and a factor 2 for speeds and dt growing; solver.contact_rebuild_cycles, default
+10), kept between 0.2 and 1 half diagonal of the segment (the grid's cells are sized for the
+largest). It is rebuilt, inside the captured cycle as a conditional graph node, when the contact
+nodes' displacements since the last rebuild d_i bound a relative motion |d_i - d_j| <= |max d -
+min d| (per axis) that reaches the smallest segment's margin (contact_motion_block_bounds ->
+contact_rebuild_due): a translation of the whole model costs no rebuild. Our own grid,
 not wp.HashGrid: Warp 1.19's device build (native/hashgrid.cpp) copies its descriptor from one
 static host variable with cudaMemcpyAsync, which a CUDA graph replays from that variable, so in a
 graph of several builds every grid would get the last one's descriptor (docs/ARCHITECTURE.md;
@@ -322,6 +325,68 @@ def motion_margin(margin: float, hd: float):
     if margin >= 0.0:
         mg = wp.clamp(margin, MARGIN_FLOOR * hd, hd)
     return mg
+
+
+@wp.func
+def block_axis_bounds(lo: wp.vec3, hi: wp.vec3):
+    # per axis the least lo and the largest hi over the block's threads (tile reductions)
+    a = wp.vec3(wp.tile_min(wp.tile(lo[0]))[0], wp.tile_min(wp.tile(lo[1]))[0], wp.tile_min(wp.tile(lo[2]))[0])
+    b = wp.vec3(wp.tile_max(wp.tile(hi[0]))[0], wp.tile_max(wp.tile(hi[1]))[0], wp.tile_max(wp.tile(hi[2]))[0])
+    return a, b
+
+
+@wp.kernel
+def contact_motion_block_bounds(x: wp.array(dtype=wp.vec3d), x_ref: wp.array(dtype=wp.vec3d), nodes: wp.array(dtype=int),
+                                lo: wp.array(dtype=wp.vec3), hi: wp.array(dtype=wp.vec3)):
+    """lo[b], hi[b] = per axis the least and largest displacement since the last rebuild, x - x_ref
+    [mm], over the contact nodes [b SPEED_CHUNK, (b + 1) SPEED_CHUNK) (launch_tiled, SPEED_BLOCK
+    threads: strided coalesced reads, tile reductions; no single-address atomic)."""
+    b, lane = wp.tid()
+    l = wp.vec3(1.0e30, 1.0e30, 1.0e30)
+    h = -l
+    i = b * SPEED_CHUNK + lane
+    end = wp.min((b + 1) * SPEED_CHUNK, nodes.shape[0])
+    while i < end:
+        d = wp.vec3(x[nodes[i]] - x_ref[i])
+        l = wp.min(l, d)
+        h = wp.max(h, d)
+        i += wp.block_dim()
+    l, h = block_axis_bounds(l, h)
+    if lane == 0:
+        lo[b] = l
+        hi[b] = h
+
+
+@wp.kernel
+def contact_rebuild_due(lo: wp.array(dtype=wp.vec3), hi: wp.array(dtype=wp.vec3), margin: wp.array(dtype=float),
+                        hd_min: float, due: wp.array(dtype=int)):
+    """due[0] = 1 when the candidates may miss a pair: any two contact nodes' relative motion since
+    the last rebuild |d_i - d_j| <= D = |max d - min d| (per axis over the nodes), and the candidates
+    cover a relative motion up to the smallest segment's motion margin, motion_margin(margin,
+    hd_min); or when that rebuild had no dt yet (margin < 0). One block."""
+    _b, lane = wp.tid()
+    l = wp.vec3(1.0e30, 1.0e30, 1.0e30)
+    h = -l
+    i = lane
+    while i < lo.shape[0]:
+        l = wp.min(l, lo[i])
+        h = wp.max(h, hi[i])
+        i += wp.block_dim()
+    l, h = block_axis_bounds(l, h)
+    if lane == 0:
+        mg = margin[0]
+        due[0] = wp.where(mg < 0.0 or wp.length(h - l) >= motion_margin(mg, hd_min), 1, 0)
+
+
+@wp.kernel
+def contact_motion_reference(x: wp.array(dtype=wp.vec3d), nodes: wp.array(dtype=int), x_ref: wp.array(dtype=wp.vec3d),
+                             rebuilds: wp.array(dtype=int)):
+    """At a rebuild: the contact nodes' positions that the next displacements are measured from;
+    the rebuilds counted (thread 0)."""
+    i = wp.tid()
+    x_ref[i] = x[nodes[i]]
+    if i == 0:
+        rebuilds[0] = rebuilds[0] + 1
 
 
 @wp.func
