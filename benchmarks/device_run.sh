@@ -31,6 +31,8 @@
 #   ncu_shell, ncu_tube, ncu_truck  Nsight Compute (--set full) on the 1M plate's, the 200k tube's and
 #           the fine truck's largest kernels (benchmarks/ncu_profile.py; $NCU_RE: other kernels), details in the log
 #   nsbcs   bench_cycle.py, the fine truck and the 200k tube at broad-phase rebuild intervals $NSBCS (default 10,40)
+#   cmp     bench_cycle.py, the fine truck and the 200k tube (--cycles $CYCLES, default 2000), for this tree and
+#           then for each older tree in $BASES (folders holding warpcrash/ benchmarks/ scenarios/, e.g. git archives)
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=18), results in $OUT/lt
 #   idle    the fine-mesh idle run, results in $OUT/idle
 # Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).
@@ -58,6 +60,9 @@ for st in "$@"; do
     tube200) timeout ${T_tube200:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --kernels --shells ${SHELLS:-both} --concurrent ${CONC:-both} ;;
     nsbcs)  timeout ${T_nsbcs:-300} python3 benchmarks/bench_cycle.py --kinds truck --sizes 166783 --nsbcs ${NSBCS:-10,40} &&
             timeout ${T_nsbcs:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --nsbcs ${NSBCS:-10,40} ;;
+    cmp)    for d in . ${BASES:-}; do echo "== tree $d"; (cd "$d" && export PYTHONPATH="$PWD:${PYTHONPATH}" &&
+              timeout ${T_cmp:-300} python3 benchmarks/bench_cycle.py --kinds truck --sizes 166783 --cycles ${CYCLES:-2000} &&
+              timeout ${T_cmp:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --cycles ${CYCLES:-2000}); done ;;
     variants) timeout ${T_variants:-300} python3 benchmarks/bench_kernel_variants.py --n 1000000 \
               --only "base,block 256,block 64,maxreg 168/128,maxreg 128/256,maxreg 128/128,maxreg 96/128,${VONLY:-}" ${VEXTRA:-} ;;
     shellcmp) timeout ${T_shellcmp:-200} python3 benchmarks/bench_kernel_variants.py --n 1000000 \

@@ -62,7 +62,7 @@ def test_captured_run_equals_uncaptured(name, device):
 def test_cycle_equals_its_stages_one_after_another(name, device):
     """ExplicitSolver.step (the force sources as tasks: concurrent graph branches on a GPU; contact
     and pressure reading the failure flags copied as the cycle starts; the broad phase, when due,
-    inside the contact's task; the joint-stiffness torques before dt) against the public stages
+    before the fork; the joint-stiffness torques before dt) against the public stages
     called one after another (update_contact_candidates, element_forces, contact_forces,
     constraint_forces, time_step, rigid_bodies, node_update): the same state, bit for bit on the
     CPU (the same launches in the same order), to 1e-6 of the energies on a GPU (the order of
@@ -87,3 +87,31 @@ def test_cycle_equals_its_stages_one_after_another(name, device):
         assert np.array_equal(x0, x1) and np.array_equal(v0, v1) and np.array_equal(e0, e1)
     else:
         assert np.abs(e0 - e1).max() <= 1e-6 * np.abs(e0).max()
+
+
+def test_broad_phase_falls_back_to_the_nsbcs_cadence_when_its_conditional_node_fails(monkeypatch):
+    """Where a graph cannot hold the broad phase as a conditional node (a driver before CUDA 12.4,
+    or a capture the driver refuses), the solver warns, captures again with the broad phase every
+    NSBCS cycles from each block's first, and gives the same motion as the conditional run to float32
+    rounding (the candidates change, not the contacts they hold): block on plate with friction."""
+    import warp as wp
+
+    runs = []
+    for fail in (False, True):
+        m, solver, s = fresh("contact", "cpu")
+        if fail:
+            def refuse(*args, **kwargs):
+                raise RuntimeError("conditional graph nodes refused (test)")
+            monkeypatch.setattr(wp, "capture_if", refuse)
+            with pytest.warns(RuntimeWarning, match="conditional graph node failed"):
+                solver.advance(s, 200)
+            assert not solver.conditional_rebuild
+            # 200 = 3 x 64 + 8 cycles: a broad phase at cycles 0, 10, ..., 60 of each 64, 0 of the 8; the warm-up
+            assert int(solver.contact_rebuilds.numpy()[0]) == 1 + 7 + 7 + 7 + 1
+        else:
+            solver.advance(s, 200)
+            assert solver.conditional_rebuild
+        runs.append((s.x.numpy().copy(), s.v.numpy().copy()))
+    (x0, v0), (x1, v1) = runs
+    assert np.abs(v0).max() > 0.0
+    assert np.abs(x0 - x1).max() < 1e-5 and np.abs(v0 - v1).max() < 1e-5 * np.abs(v0).max()

@@ -24,6 +24,8 @@ candidate_pair_penetrations -> contact_nodes_to_segments.
 """
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import warp as wp
 
@@ -176,6 +178,10 @@ class ExplicitSolver:
         self.dt_partial = wp.zeros((n + DT_CHUNK - 1) // DT_CHUNK, dtype=float, device=model.device)  # one per block
         self._graphs: dict[tuple[int, int], tuple[State, wp.Graph]] = {}  # (id(State), cycles)
         self._warm = False  # a broad phase has run uncaptured (advance)
+        dev = wp.get_device(model.device)
+        # the broad phase in the graphs as a conditional node (CUDA 12.4+ driver and toolkit; Warp
+        # records it on the CPU), else every NSBCS cycles (also after a failed capture: _run_block)
+        self.conditional_rebuild = not dev.is_cuda or wp.is_conditional_graph_supported()
         self._moving_walls = bool(len(model.wall_ids)) and bool((model.wall_mass.numpy() > 0.0).any())
         self._surfaces = [contact_surface(c) for c in model.contacts]  # per interface: its ContactSurface
         self._grids = []  # per interface: its SegmentGrid
@@ -246,9 +252,8 @@ class ExplicitSolver:
 
     def _run_tasks(self, s: State, tasks: list) -> None:
         """Run independent stages: on a GPU each on a stream of its own, forked from and joined
-        back to the device's current stream (branches of a graph being captured), but the
-        contact's on that stream itself, after the fork (its conditional rebuild, wp.capture_if,
-        must be on the stream the capture began on); otherwise one after another."""
+        back to the device's current stream (branches of a graph being captured); otherwise one
+        after another."""
         if not self.concurrent:
             for fn in tasks:
                 fn(s)
@@ -256,18 +261,11 @@ class ExplicitSolver:
         main = wp.get_stream(self.model.device)
         if self._fork_event is not None:  # (benchmarks: a timing event at the fork)
             main.record_event(self._fork_event)
-        on_main = []
         for fn, st, ev in zip(tasks, self._streams, self._events):
-            if fn in (self._contact_interfaces, self._update_and_contact, self._rebuild_and_contact):
-                on_main.append((fn, ev))
-                continue
             st.wait_stream(main)
             with wp.ScopedStream(st, sync_enter=False):
                 fn(s)
             st.record_event(ev)
-        for fn, ev in on_main:
-            fn(s)
-            main.record_event(ev)
         for ev in self._events[:len(tasks)]:
             main.wait_event(ev)
 
@@ -424,13 +422,6 @@ class ExplicitSolver:
             s.fc.zero_()
             self._contact_interfaces(s)
 
-    def _rebuild_and_contact(self, s: State) -> None:
-        self.rebuild_contact(s)
-        self._contact_interfaces(s)
-
-    def _update_and_contact(self, s: State) -> None:
-        self.update_contact_candidates(s)
-        self._contact_interfaces(s)
 
     def _contact_interfaces(self, s: State) -> None:
         m = self.model
@@ -568,14 +559,13 @@ class ExplicitSolver:
         """One cycle, in place: forces at t, dt, a = F/m, v at t+dt/2, x at t+dt. The force
         sources run as concurrent branches on a GPU (_force_tasks), in this order on the CPU.
         rebuild_contact: None, the broad phase when it is due (update_contact_candidates); True,
-        always; False, never. It runs first in the contact's task (it reads x, v and dt as the
-        cycle starts, which no force source changes), beside the elements."""
+        always; False, never. It runs before the force sources fork (it reads x, v and dt as the
+        cycle starts; a conditional graph node is inserted on the capture's own stream with no
+        forked work outstanding)."""
         self._clear_forces(s)
-        tasks = self._force_tasks
         if rebuild_contact is not False and self.model.contacts:
-            contact = self._rebuild_and_contact if rebuild_contact else self._update_and_contact
-            tasks = [contact if fn == self._contact_interfaces else fn for fn in tasks]
-        self._run_tasks(s, tasks)
+            (self.rebuild_contact if rebuild_contact else self.update_contact_candidates)(s)
+        self._run_tasks(s, self._force_tasks)
         self._tie_transfer(s)  # last: the tied slaves' whole force to their segments
         self.time_step(s)
         if self._rigid_body_loads not in self._force_tasks:
@@ -615,10 +605,29 @@ class ExplicitSolver:
             return
         key = (id(s), cycles)
         owner, g = self._graphs.get(key, (None, None))
-        if owner is not s:  # first use, or another State that took a freed one's id
-            with wp.ScopedCapture(device=dev) as cap:
-                for _ in range(cycles):
-                    self.step(s)
-            g = cap.graph
-            self._graphs[key] = (s, g)  # the State stays alive while its graph may be replayed
-        wp.capture_launch(g)
+        if owner is s:
+            wp.capture_launch(g)
+            return
+        # first use, or another State that took a freed one's id; the first launch instantiates
+        # the graph, where a conditional body the driver refuses would show (nothing has run then)
+        try:
+            g = self._capture(s, cycles, dev)
+            wp.capture_launch(g)
+        except Exception as err:  # noqa: BLE001 (any capture or instantiation failure)
+            if not (self.model.contacts and self.conditional_rebuild):
+                raise
+            warnings.warn(f"contact: the broad phase as a conditional graph node failed on {dev} ({err}); "
+                          f"it now runs every NSBCS = {self.contact_rebuild_cycles} cycles in the graphs", RuntimeWarning)
+            self.conditional_rebuild = False
+            self._graphs.clear()
+            g = self._capture(s, cycles, dev)
+            wp.capture_launch(g)
+        self._graphs[key] = (s, g)  # the State stays alive while its graph may be replayed
+
+    def _capture(self, s: State, cycles: int, dev) -> wp.Graph:
+        """A graph of ``cycles`` cycles: each with its conditional broad phase, or (conditional_rebuild
+        off) the broad phase every NSBCS cycles from the block's first."""
+        with wp.ScopedCapture(device=dev) as cap:
+            for c in range(cycles):
+                self.step(s, rebuild_contact=None if self.conditional_rebuild else c % self.contact_rebuild_cycles == 0)
+        return cap.graph
