@@ -534,25 +534,44 @@ def test_broad_phase_margin_covers_prescribed_motion_that_has_not_started():
     assert abs(solver.contact_margin.numpy()[0] - 4.0 * 10 * 1e-3 * 50.0) < 1e-5
 
 
-@pytest.mark.parametrize("v_rel, clamp", [(200.0, "one half diagonal"), (3.7, "floor")])
-def test_broad_phase_rebuilds_when_the_relative_motion_uses_up_the_margin(v_rel, clamp):
-    """Two elastic plates 30 mm apart (no contact), both moving at 10 mm/ms along x (a translation
-    the candidates do not care about) and the upper one also closing at v_rel in z: every cycle's
-    displacements since the last rebuild bound any two contact nodes' relative motion by
-    D = |max d - min d| = k v_rel dt after k cycles (dt constant: rigid motion, no strain), and the
-    candidates cover a relative motion up to m = clamp(4 NSBCS dt v_max, 0.2 hd, hd) (hd: the
-    segments' half diagonal). So, after the two start-up rebuilds (the first one has no dt yet),
-    the broad phase runs every ceil(m / (v_rel dt)) cycles: at 200 mm/ms m is clamped at one half
-    diagonal, at 3.7 mm/ms at the floor; exact integers (the ratio is kept away from an integer)."""
+@pytest.mark.parametrize("layout, speed, clamp", [("closing", 200.0, "one half diagonal"), ("closing", 3.7, "floor"),
+                                                  ("spreading", 3.3, "floor")])
+def test_broad_phase_rebuilds_when_the_relative_motion_uses_up_the_margin(layout, speed, clamp):
+    """Elastic plates in rigid motion (no strain, so dt stays constant), never in contact. The
+    contact nodes' displacements since the last rebuild d bound any two nodes' relative motion by
+    min(|max d - min d| per axis, 2 max |d - c|) for any common c (the solver's: the middle of
+    the last check's per-axis bounds), and the candidates cover a relative motion up to m =
+    clamp(4 NSBCS dt v_max, 0.2 hd, hd) (hd: the segments' half diagonal). So after the start-up
+    rebuilds (the first one has no dt yet) the broad phase runs every ceil(m / (g dt)) cycles,
+    g the growth of that bound. closing: two plates 30 mm apart, both translating at 10 mm/ms
+    along x (a common motion the candidates do not care about), the upper one closing at `speed`:
+    g = speed, with m clamped at one half diagonal at 200 mm/ms and at the floor at 3.7. spreading:
+    four plates side by side in a plane moving apart along +-x and +-y at `speed`: g = 2 speed
+    (2 max |d - c|, c = 0), where the per-axis bounds alone would give 2 sqrt(2) speed. Exact
+    integers (the ratio is kept away from an integer)."""
     from warpcrash.solver import ExplicitSolver
 
     b = wc.ModelBuilder()
     b.add_material_elastic(1, 7.85e-6, 210.0, 0.3)
-    a = plate(b, 1, 4, 20.0, 0.0, 1, 1)
-    c = plate(b, 2, 4, 20.0, 30.0, 1000, 1000)
-    b.set_initial_velocity(list(a.ravel()), (10.0, 0.0, 0.0))
-    b.set_initial_velocity(list(c.ravel()), (10.0, 0.0, -v_rel))
-    b.add_contact(1, "single_surface", parts=[1, 2])
+    if layout == "closing":
+        a = plate(b, 1, 4, 20.0, 0.0, 1, 1)
+        c = plate(b, 2, 4, 20.0, 30.0, 1000, 1000)
+        b.set_initial_velocity(list(a.ravel()), (10.0, 0.0, 0.0))
+        b.set_initial_velocity(list(c.ravel()), (10.0, 0.0, -speed))
+        parts, v_max, growth = [1, 2], float(np.hypot(10.0, speed)), speed
+    else:
+        b.add_section_shell(1, 1.0, nip=3)
+        xs = np.linspace(-10.0, 10.0, 5)
+        X, Y = (g.ravel() for g in np.meshgrid(xs, xs, indexing="ij"))
+        for k, (ox, oy) in enumerate([(40.0, 0.0), (-40.0, 0.0), (0.0, 40.0), (0.0, -40.0)]):
+            b.add_part(k + 1, 1, 1)
+            ids = 1000 * k + 1 + np.arange(25).reshape(5, 5)
+            b.add_nodes(ids.ravel(), np.stack([X + ox, Y + oy, 0.0 * X], 1))
+            b.add_shells(1000 * k + 1 + np.arange(16), k + 1,
+                         [[ids[i, j], ids[i + 1, j], ids[i + 1, j + 1], ids[i, j + 1]] for i in range(4) for j in range(4)])
+            b.set_initial_velocity(list(ids.ravel()), (speed * np.sign(ox), speed * np.sign(oy), 0.0))
+        parts, v_max, growth = [1, 2, 3, 4], speed, 2.0 * speed
+    b.add_contact(1, "single_surface", parts=parts)
     model = b.finalize("cpu")
     solver = ExplicitSolver(model)
     s = model.state()
@@ -561,10 +580,9 @@ def test_broad_phase_rebuilds_when_the_relative_motion_uses_up_the_margin(v_rel,
     dt = float(s.dt.numpy()[1])
     hd = float(model.contacts[0].seg_half_diag.numpy().min())
     assert np.allclose(model.contacts[0].seg_half_diag.numpy(), hd)
-    v_max = float(np.hypot(10.0, v_rel))
     m = float(np.clip(4.0 * 10 * dt * v_max, 0.2 * hd, hd))
     assert m == {"one half diagonal": hd, "floor": 0.2 * hd}[clamp]
-    ratio = m / (v_rel * dt)
+    ratio = m / (growth * dt)
     assert abs(ratio - round(ratio)) > 0.05
     every = int(np.ceil(ratio))
     counts = []

@@ -224,6 +224,8 @@ class ExplicitSolver:
         nb = max((len(nodes) + SPEED_CHUNK - 1) // SPEED_CHUNK, 1)
         self._motion_lo = wp.zeros(nb, dtype=wp.vec3, device=model.device)
         self._motion_hi = wp.zeros(nb, dtype=wp.vec3, device=model.device)
+        self._motion_far = wp.zeros(nb, dtype=float, device=model.device)
+        self._motion_centre = wp.zeros(1, dtype=wp.vec3, device=model.device)
         self._hd_min = float(min((c.seg_half_diag.numpy().min() for c in model.contacts if c.seg_half_diag.shape[0]), default=0.0))
         self._rebuild_due = wp.zeros(1, dtype=wp.int32, device=model.device)
         self.contact_rebuilds = wp.zeros(1, dtype=int, device=model.device)  # broad-phase rebuilds so far
@@ -379,10 +381,11 @@ class ExplicitSolver:
         """Whether the broad phase is due (contact_rebuild_due), into a device flag."""
         m = self.model
         nb = self._motion_lo.shape[0]
-        wp.launch_tiled(contact_motion_block_bounds, dim=[nb], inputs=[s.x, self._motion_ref, self._motion_nodes],
-                        outputs=[self._motion_lo, self._motion_hi], block_dim=SPEED_BLOCK, device=m.device)
-        wp.launch_tiled(contact_rebuild_due, dim=[1], inputs=[self._motion_lo, self._motion_hi, self.contact_margin, self._hd_min],
-                        outputs=[self._rebuild_due], block_dim=SPEED_BLOCK, device=m.device)
+        wp.launch_tiled(contact_motion_block_bounds, dim=[nb], inputs=[s.x, self._motion_ref, self._motion_nodes, self._motion_centre],
+                        outputs=[self._motion_lo, self._motion_hi, self._motion_far], block_dim=SPEED_BLOCK, device=m.device)
+        wp.launch_tiled(contact_rebuild_due, dim=[1],
+                        inputs=[self._motion_lo, self._motion_hi, self._motion_far, self.contact_margin, self._hd_min],
+                        outputs=[self._rebuild_due, self._motion_centre], block_dim=SPEED_BLOCK, device=m.device)
 
     def rebuild_contact(self, s: State) -> None:
         """Broad phase (when the motion since the last one asks for it: update_contact_candidates):
@@ -391,7 +394,7 @@ class ExplicitSolver:
         covers NSBCS cycles at the largest speed), which the cycles until the next rebuild test."""
         m = self.model
         wp.launch(contact_motion_reference, self._motion_nodes.shape[0], inputs=[s.x, self._motion_nodes],
-                  outputs=[self._motion_ref, self.contact_rebuilds], device=m.device)
+                  outputs=[self._motion_ref, self._motion_centre, self.contact_rebuilds], device=m.device)
         nb = self._speed_partial.shape[0]
         wp.launch_tiled(node_speed_block_max, dim=[nb], inputs=[s.v, m.node_count], outputs=[self._speed_partial],
                         block_dim=SPEED_BLOCK, device=m.device)

@@ -337,55 +337,69 @@ def block_axis_bounds(lo: wp.vec3, hi: wp.vec3):
 
 @wp.kernel
 def contact_motion_block_bounds(x: wp.array(dtype=wp.vec3d), x_ref: wp.array(dtype=wp.vec3d), nodes: wp.array(dtype=int),
-                                lo: wp.array(dtype=wp.vec3), hi: wp.array(dtype=wp.vec3)):
-    """lo[b], hi[b] = per axis the least and largest displacement since the last rebuild, x - x_ref
-    [mm], over the contact nodes [b SPEED_CHUNK, (b + 1) SPEED_CHUNK) (launch_tiled, SPEED_BLOCK
-    threads: strided coalesced reads, tile reductions; no single-address atomic)."""
+                                centre: wp.array(dtype=wp.vec3), lo: wp.array(dtype=wp.vec3), hi: wp.array(dtype=wp.vec3),
+                                far: wp.array(dtype=float)):
+    """Over the contact nodes [b SPEED_CHUNK, (b + 1) SPEED_CHUNK) and their displacements since the
+    last rebuild d = x - x_ref [mm]: lo[b], hi[b] the per-axis least and largest, far[b] the largest
+    |d - c| from a common point c (the last check's centre) (launch_tiled, SPEED_BLOCK threads:
+    strided coalesced reads, tile reductions; no single-address atomic)."""
     b, lane = wp.tid()
+    c = centre[0]
     l = wp.vec3(1.0e30, 1.0e30, 1.0e30)
     h = -l
+    r = float(0.0)
     i = b * SPEED_CHUNK + lane
     end = wp.min((b + 1) * SPEED_CHUNK, nodes.shape[0])
     while i < end:
         d = wp.vec3(x[nodes[i]] - x_ref[i])
         l = wp.min(l, d)
         h = wp.max(h, d)
+        r = wp.max(r, wp.length(d - c))
         i += wp.block_dim()
     l, h = block_axis_bounds(l, h)
+    r = wp.tile_max(wp.tile(r))[0]
     if lane == 0:
         lo[b] = l
         hi[b] = h
+        far[b] = r
 
 
 @wp.kernel
-def contact_rebuild_due(lo: wp.array(dtype=wp.vec3), hi: wp.array(dtype=wp.vec3), margin: wp.array(dtype=float),
-                        hd_min: float, due: wp.array(dtype=int)):
+def contact_rebuild_due(lo: wp.array(dtype=wp.vec3), hi: wp.array(dtype=wp.vec3), far: wp.array(dtype=float),
+                        margin: wp.array(dtype=float), hd_min: float, due: wp.array(dtype=int), centre: wp.array(dtype=wp.vec3)):
     """due[0] = 1 when the candidates may miss a pair: any two contact nodes' relative motion since
-    the last rebuild |d_i - d_j| <= D = |max d - min d| (per axis over the nodes), and the candidates
-    cover a relative motion up to the smallest segment's motion margin, motion_margin(margin,
-    hd_min); or when that rebuild had no dt yet (margin < 0). One block."""
+    the last rebuild is |d_i - d_j| <= min(|max d - min d| (per axis), 2 max |d - c|) for any common
+    c, and the candidates cover a relative motion up to the smallest segment's motion margin,
+    motion_margin(margin, hd_min); or when that rebuild had no dt yet (margin < 0). The middle of
+    the per-axis bounds becomes the next check's c (it follows a common translation). One block."""
     _b, lane = wp.tid()
     l = wp.vec3(1.0e30, 1.0e30, 1.0e30)
     h = -l
+    r = float(0.0)
     i = lane
     while i < lo.shape[0]:
         l = wp.min(l, lo[i])
         h = wp.max(h, hi[i])
+        r = wp.max(r, far[i])
         i += wp.block_dim()
     l, h = block_axis_bounds(l, h)
+    r = wp.tile_max(wp.tile(r))[0]
     if lane == 0:
         mg = margin[0]
-        due[0] = wp.where(mg < 0.0 or wp.length(h - l) >= motion_margin(mg, hd_min), 1, 0)
+        moved = wp.min(wp.length(h - l), 2.0 * r)
+        due[0] = wp.where(mg < 0.0 or moved >= motion_margin(mg, hd_min), 1, 0)
+        centre[0] = 0.5 * (l + h)
 
 
 @wp.kernel
 def contact_motion_reference(x: wp.array(dtype=wp.vec3d), nodes: wp.array(dtype=int), x_ref: wp.array(dtype=wp.vec3d),
-                             rebuilds: wp.array(dtype=int)):
+                             centre: wp.array(dtype=wp.vec3), rebuilds: wp.array(dtype=int)):
     """At a rebuild: the contact nodes' positions that the next displacements are measured from;
-    the rebuilds counted (thread 0)."""
+    the centre to 0 and the rebuilds counted (thread 0)."""
     i = wp.tid()
     x_ref[i] = x[nodes[i]]
     if i == 0:
+        centre[0] = wp.vec3(0.0, 0.0, 0.0)
         rebuilds[0] = rebuilds[0] + 1
 
 
