@@ -8,9 +8,10 @@ margin), the margin 4 x NSBCS x dt x the largest nodal (or prescribed) speed at 
 nodes closing, and a factor 2 for speeds and dt growing; solver.contact_rebuild_cycles, default
 10), kept between 0.2 and 1 half diagonal of the segment (the grid's cells are sized for the
 largest). It is rebuilt, inside the captured cycle as a conditional graph node, when the contact
-nodes' displacements since the last rebuild d_i bound a relative motion |d_i - d_j| <= |max d -
-min d| (per axis) that reaches the smallest segment's margin (contact_motion_block_bounds ->
-contact_rebuild_due): a translation of the whole model costs no rebuild. Our own grid,
+nodes' displacements since the last rebuild d_i bound a relative motion |d_i - d_j| <=
+min(|max d - min d| (per axis), 2 max |d - c|) that reaches the smallest segment's margin
+(contact_motion_block_bounds -> contact_rebuild_due): a translation of the whole model costs no
+rebuild. Our own grid,
 not wp.HashGrid: Warp 1.19's device build (native/hashgrid.cpp) copies its descriptor from one
 static host variable with cudaMemcpyAsync, which a CUDA graph replays from that variable, so in a
 graph of several builds every grid would get the last one's descriptor (docs/ARCHITECTURE.md;
