@@ -30,7 +30,7 @@
 #           (+ $HEADING_ARGS)
 #   ncu_shell, ncu_tube, ncu_truck  Nsight Compute (--set full) on the 1M plate's, the 200k tube's and
 #           the fine truck's largest kernels (benchmarks/ncu_profile.py; $NCU_RE: other kernels), details in the log
-#   nsbcs   bench_cycle.py, the fine truck and the 200k tube at broad-phase rebuild intervals $NSBCS (default 10,40)
+#   nsbcs   bench_cycle.py, the fine truck and the 200k tube at NSBCS values $NSBCS (default 10,40: the margin covers that many cycles)
 #   cmp     bench_cycle.py, the fine truck and the 200k tube (--cycles $CYCLES, default 2000), for this tree and
 #           then for each older tree in $BASES (folders holding warpcrash/ benchmarks/ scenarios/, e.g. git archives)
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=18), results in $OUT/lt

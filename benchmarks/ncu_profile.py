@@ -6,7 +6,7 @@
 Builds the model as bench_cycle.py does (plate, tube, truck, hex block), runs ``--warm`` cycles
 (compiles; the tube ``--precrush`` ms first, so its folds are in contact), then ``--cycles`` plain
 cycles between cuProfilerStart and cuProfilerStop (every kernel launched on its own, the
-contact rebuild every NSBCS cycles), for ncu's --launch-skip / --launch-count to pick from. Prints the cycle count and simulated time.
+the broad phase at the first cycle, then when due), for ncu's --launch-skip / --launch-count to pick from. Prints the cycle count and simulated time.
 """
 from __future__ import annotations
 
