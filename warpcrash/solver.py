@@ -217,8 +217,7 @@ class ExplicitSolver:
         self.contact_margin = wp.full(1, -1.0, dtype=float, device=model.device)  # (-1: no rebuild yet)
         # the rebuild's trigger: the contact nodes' displacements since the last one (contact_rebuild_due)
         nodes = np.unique(np.concatenate([np.zeros(0, np.int32)] + [c.slave_nodes.numpy() for c in model.contacts]
-                                         + [c.seg_nodes.numpy().ravel() for c in model.contacts]))
-        nodes = nodes[nodes >= 0].astype(np.int32)  # (a triangle's fourth node may be -1)
+                                         + [c.seg_nodes.numpy().ravel() for c in model.contacts])).astype(np.int32)
         self._motion_nodes = wp.array(nodes, dtype=int, device=model.device)
         self._motion_ref = wp.zeros(len(nodes), dtype=wp.vec3d, device=model.device)
         nb = max((len(nodes) + SPEED_CHUNK - 1) // SPEED_CHUNK, 1)
@@ -233,7 +232,6 @@ class ExplicitSolver:
         # per interface: slave nodes that had more candidates than CONTACT_CANDIDATES (summed over rebuilds)
         self.contact_overflow = wp.zeros(max(len(model.contacts), 1), dtype=int, device=model.device)
         self._force_tasks = self._force_sources()
-        dev = wp.get_device(model.device)
         self.concurrent = bool(concurrent) and dev.is_cuda and len(self._force_tasks) > 1
         self._streams = [wp.Stream(dev) for _ in self._force_tasks] if self.concurrent else []
         self._events = [wp.Event(dev) for _ in self._force_tasks] if self.concurrent else []
@@ -424,7 +422,6 @@ class ExplicitSolver:
         if self.model.contacts:  # (the failure flags as copied at the cycle's start by element_forces)
             s.fc.zero_()
             self._contact_interfaces(s)
-
 
     def _contact_interfaces(self, s: State) -> None:
         m = self.model
