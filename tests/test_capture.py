@@ -115,3 +115,19 @@ def test_broad_phase_falls_back_to_the_nsbcs_cadence_when_its_conditional_node_f
     (x0, v0), (x1, v1) = runs
     assert np.abs(v0).max() > 0.0
     assert np.abs(x0 - x1).max() < 1e-5 and np.abs(v0 - v1).max() < 1e-5 * np.abs(v0).max()
+
+
+def test_broad_phase_is_held_by_the_graphs_as_a_conditional_node(device):
+    """The broad phase captured as a conditional node, no fallback: a CUDA conditional body admits
+    no memory node (Warp's radix_sort_pairs and array_scan allocated theirs at each call, and on an
+    H200 every capture fell back to the NSBCS cadence). Counted against the run's own checks: with
+    the block sliding at 2 mm/ms the broad phase runs far less often than every NSBCS cycles."""
+    import warnings
+
+    m, solver, s = fresh("contact", device)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)  # the fallback's warning fails the test
+        solver.advance(s, 640)
+    assert solver.conditional_rebuild
+    rebuilds = int(solver.contact_rebuilds.numpy()[0])
+    assert 1 <= rebuilds < 640 // solver.contact_rebuild_cycles

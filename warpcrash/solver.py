@@ -18,7 +18,7 @@ read, so it can be captured in a CUDA graph:
 With contact, each cycle's contact task begins with update_contact_candidates: contact_motion_block_bounds
 -> contact_rebuild_due (the contact nodes' relative motion since the last rebuild against the
 candidates' motion margin) -> wp.capture_if (a conditional graph node) -> the broad-phase rebuild
-(segment centroids, grid_cell_keys -> radix sort -> grid_cell_ranges; contact_candidates -> scan ->
+(segment centroids, grid_cell_keys -> a scan -> grid_cell_fill -> grid_cell_order; contact_candidates -> scan ->
 candidate_pairs: every slave node's candidate segments as (segment, node) pairs); then
 candidate_pair_penetrations -> contact_nodes_to_segments.
 """
@@ -36,7 +36,7 @@ from .kernels.constraints import (joint_pair_forces, joint_stiffness_torques, sp
                                  tied_offset_forces, tied_slave_motion)
 from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, candidate_pair_penetrations, candidate_pairs,
                               contact_candidates, contact_nodes_to_segments,
-                              contact_overflow_nodes, grid_cell_keys, grid_cell_ranges, grid_query_radius, segment_centroids,
+                              contact_overflow_nodes, grid_cell_fill, grid_cell_keys, grid_cell_order, grid_query_radius, segment_centroids,
                               SPEED_BLOCK, SPEED_CHUNK, contact_margin_finalize, contact_motion_block_bounds,
                               contact_motion_reference, contact_rebuild_due, node_speed_block_max)
 from .kernels.discrete import discrete_forces
@@ -46,6 +46,7 @@ from .kernels.nodes import cycle_start, node_update
 from .kernels.pressure import segment_pressure_forces
 from .kernels.rigid_body import RB_BLOCK, rigid_body_gather, rigid_body_update
 from .kernels.rigid_wall import WALL_BLOCK, moving_wall_update, rigid_wall_penalty_forces, wall_force_block_sum
+from .kernels.scan import IntScan
 from .kernels.solid_hex import hex_internal_forces
 from .kernels.time_step import DT_BLOCK, DT_CHUNK, dt_block_min, dt_finalize
 from .model import Model, State
@@ -99,8 +100,8 @@ def segment_grid(c, device) -> SegmentGrid:
     g.class_dim = wp.array(np.asarray(dims, np.int32), dtype=int, device=device)
     g.class_cell0 = wp.array(cell0[:-1], dtype=int, device=device)
     g.seg_class = wp.array(seg_class, dtype=int, device=device)
-    g.keys = wp.zeros(2 * max(ns, 1), dtype=int, device=device)  # 2 x: the radix sort's second buffer
-    g.ids = wp.zeros(2 * max(ns, 1), dtype=int, device=device)
+    g.keys = wp.zeros(max(ns, 1), dtype=int, device=device)
+    g.ids = wp.zeros(max(ns, 1), dtype=int, device=device)
     g.pts = wp.zeros(max(ns, 1), dtype=wp.vec4, device=device)
     g.cell_start = wp.zeros(int(cell0[-1]), dtype=int, device=device)
     g.cell_end = wp.zeros(int(cell0[-1]), dtype=int, device=device)
@@ -187,6 +188,7 @@ class ExplicitSolver:
         self._grids = []  # per interface: its SegmentGrid
         self._centroids = []
         self._cands = []  # per interface: its CandidatePairs
+        self._cell_scans, self._pair_scans = [], []  # per interface: the scans of its cell counts and its kept pairs
         self._overflowed = []
         self._fields = {}  # (id(State), interface): (that State, its ContactFields)
         self._snapshots = {}  # id(State): (that State, (solid, shell) failure flags at the cycle's start)
@@ -210,6 +212,9 @@ class ExplicitSolver:
             self._centroids.append(wp.zeros(c.seg_nodes.shape[0], dtype=wp.vec3, device=model.device))
             ns = c.slave_nodes.shape[0]
             self._cands.append(CandidatePairs(ns, self.contact_candidate_limit, model.device))
+            # the broad phase's prefix sums, preallocated (a conditional node's body may allocate nothing)
+            self._cell_scans.append(IntScan(self._grids[-1].cell_start.shape[0], model.device))
+            self._pair_scans.append(IntScan(ns, model.device))
             # the slave nodes that overflowed at the last rebuild, and how many
             self._overflowed.append((wp.zeros(ns, dtype=int, device=model.device), wp.zeros(1, dtype=int, device=model.device)))
         # the broad phase's motion margin [mm], from the largest nodal speed at each rebuild
@@ -401,11 +406,12 @@ class ExplicitSolver:
         for k, (cs, g, cen, cp) in enumerate(zip(self._surfaces, self._grids, self._centroids, self._cands)):
             ns = cs.seg_nodes.shape[0]
             wp.launch(segment_centroids, ns, inputs=[cs, s.x], outputs=[cen], device=m.device)
-            wp.launch(grid_cell_keys, ns, inputs=[g, cen], device=m.device)
-            wp.utils.radix_sort_pairs(g.keys, g.ids, ns, end_bit=max(int(g.cell_start.shape[0]).bit_length(), 1))
-            g.cell_start.zero_()
+            # a counting sort by cell: counts, their scan into the cells' ranges, the fill, each cell in index order
             g.cell_end.zero_()
-            wp.launch(grid_cell_ranges, ns, inputs=[g, cs, ns, cen, self.contact_margin], device=m.device)
+            wp.launch(grid_cell_keys, ns, inputs=[g, cen], device=m.device)
+            self._cell_scans[k](g.cell_end, g.cell_start, g.cell_end)
+            wp.launch(grid_cell_fill, ns, inputs=[g], device=m.device)
+            wp.launch(grid_cell_order, g.cell_start.shape[0], inputs=[g, cs, cen, self.contact_margin], device=m.device)
             wp.launch(grid_query_radius, cs.class_count, inputs=[g, self.contact_margin], device=m.device)
             ovf_nodes, ovf_count = self._overflowed[k]
             ovf_count.zero_()
@@ -413,7 +419,7 @@ class ExplicitSolver:
             n_sl = cs.slave_nodes.shape[0]
             wp.launch(contact_candidates, n_sl, inputs=[cs, g, s.x], outputs=[cp.rows, cp.count, cp.kept, ovf, ovf_nodes, ovf_count],
                       device=m.device)
-            wp.utils.array_scan(cp.kept, cp.start, inclusive=False)
+            self._pair_scans[k](cp.kept, cp.start)
             wp.launch(candidate_pairs, n_sl, inputs=[cp.rows, cp.start], outputs=[cp.count, ovf, ovf_nodes, ovf_count, cp.seg, cp.node],
                       device=m.device)
 
@@ -586,8 +592,7 @@ class ExplicitSolver:
             use_graph = True  # CUDA graphs on a GPU; Warp records and replays the launches in C++ on the CPU
         if self.model.contacts and not self._warm:
             # the first broad phase uncaptured (captured runs or not: the same sequence), so that
-            # the radix sort's and the scan's temporary buffers exist: a conditional graph node's
-            # body may allocate nothing
+            # its modules are loaded outside any capture
             self.rebuild_contact(s)
             self._warm = True
         block = 64  # cycles per graph, halved down to what is left

@@ -3,7 +3,7 @@
 decay from static to dynamic, viscous normal damping (VDC).
 
 Broad phase: a uniform hashed grid per segment size class over the segment centroids (SegmentGrid:
-cell keys, a radix sort, cell ranges); each query reaches (segment size / 2 + contact thickness +
+cell keys, a counting sort by cell that allocates nothing: kernels/scan.py); each query reaches (segment size / 2 + contact thickness +
 margin), the margin 4 x NSBCS x dt x the largest nodal (or prescribed) speed at the rebuild (two
 nodes closing, and a factor 2 for speeds and dt growing; solver.contact_rebuild_cycles, default
 10), kept between 0.2 and 1 half diagonal of the segment (the grid's cells are sized for the
@@ -197,10 +197,10 @@ class SegmentGrid:
     """Broad-phase grid of one interface, one hashed uniform grid per segment size class. Per
     class: cell width [mm] (the class's largest reach), the largest reach without margin (half
     diagonal + thickness offset) and half diagonal, the query radius of this rebuild (with its
-    motion margin), cells per axis (the grid wraps around), first cell in the cell arrays. Per segment: its class, and (sorted by cell after a build) keys / ids, of
-    length 2 x segments for the radix sort, and per sorted slot the segment's centroid and reach
-    (x, y, z, reach), so that a cell's segments are read from consecutive memory. Per cell: the
-    range [start, end) of its segments in ids."""
+    motion margin), cells per axis (the grid wraps around), first cell in the cell arrays. Per segment: its class and cell key;
+    ids, the segments sorted by cell (a cell's in ascending index), and per sorted slot the
+    segment's centroid and reach (x, y, z, reach), so that a cell's segments are read from
+    consecutive memory. Per cell: the range [start, end) of its segments in ids."""
 
     class_width: wp.array(dtype=float)
     class_core: wp.array(dtype=float)
@@ -275,13 +275,23 @@ def next_cell_x(ix: int, d: int):
 
 @wp.kernel
 def grid_cell_keys(g: SegmentGrid, centroid: wp.array(dtype=wp.vec3)):
-    """Each segment's cell key in its class's grid (cell = floor(centroid / width) mod dim)."""
+    """Each segment's cell key in its class's grid (cell = floor(centroid / width) mod dim), counted
+    per cell in cell_end (zeroed before; integer atomics: the counts do not depend on the order)."""
     s = wp.tid()
     k = g.seg_class[s]
     p = centroid[s]
     w_inv = 1.0 / g.class_width[k]
-    g.keys[s] = grid_cell_index(g, k, int(wp.floor(p[0] * w_inv)), int(wp.floor(p[1] * w_inv)), int(wp.floor(p[2] * w_inv)))
-    g.ids[s] = s
+    c = grid_cell_index(g, k, int(wp.floor(p[0] * w_inv)), int(wp.floor(p[1] * w_inv)), int(wp.floor(p[2] * w_inv)))
+    g.keys[s] = c
+    wp.atomic_add(g.cell_end, c, 1)
+
+
+@wp.kernel
+def grid_cell_fill(g: SegmentGrid):
+    """Counting sort, after the exclusive scan of the counts into cell_start and cell_end: each
+    segment into a free slot of its cell's range (cell_end[c] counts up to the range's end)."""
+    s = wp.tid()
+    g.ids[wp.atomic_add(g.cell_end, g.keys[s], 1)] = s
 
 
 @wp.kernel
@@ -420,23 +430,26 @@ def grid_query_radius(g: SegmentGrid, margin: wp.array(dtype=float)):
 
 
 @wp.kernel
-def grid_cell_ranges(g: SegmentGrid, cs: ContactSurface, n: int, centroid: wp.array(dtype=wp.vec3),
-                     margin: wp.array(dtype=float)):
-    """After the sort by key: each occupied cell's [start, end) in ids (cells zeroed before: empty),
-    and each sorted slot's segment centroid and reach (with this rebuild's motion margin)."""
-    i = wp.tid()
-    c = g.keys[i]
-    if i == 0:
-        g.cell_start[c] = 0
-    elif g.keys[i - 1] != c:
-        g.cell_start[c] = i
-    if i == n - 1:
-        g.cell_end[c] = n
-    elif g.keys[i + 1] != c:
-        g.cell_end[c] = i + 1
-    s = g.ids[i]
-    q = centroid[s]
-    g.pts[i] = wp.vec4(q[0], q[1], q[2], segment_reach(cs, s, margin[0]))
+def grid_cell_order(g: SegmentGrid, cs: ContactSurface, centroid: wp.array(dtype=wp.vec3),
+                    margin: wp.array(dtype=float)):
+    """Per cell, after grid_cell_fill: its segments in ascending index (an insertion sort of its
+    range: the order the slots were taken in varies from run to run, this one does not; a stable
+    sort by cell gives the same), then each slot's segment centroid and reach (with this rebuild's
+    motion margin), so that a cell's segments are read from consecutive memory."""
+    c = wp.tid()
+    a = g.cell_start[c]
+    b = g.cell_end[c]
+    for i in range(a + 1, b):
+        s = g.ids[i]
+        j = i - 1
+        while j >= a and g.ids[j] > s:
+            g.ids[j + 1] = g.ids[j]
+            j -= 1
+        g.ids[j + 1] = s
+    for i in range(a, b):
+        s = g.ids[i]
+        q = centroid[s]
+        g.pts[i] = wp.vec4(q[0], q[1], q[2], segment_reach(cs, s, margin[0]))
 
 
 @wp.func
