@@ -54,7 +54,7 @@ for st in "$@"; do
     gtests) WARPCRASH_TEST_DEVICE=cuda:0 timeout ${T_gtests:-200} python3 -m pytest -q -p no:cacheprovider \
               tests/test_rigid.py tests/test_capture.py tests/test_contact.py ;;
     ctests) WARPCRASH_TEST_DEVICE=cuda:0 timeout ${T_ctests:-200} python3 -m pytest -q -p no:cacheprovider \
-              tests/test_capture.py tests/test_contact.py -k "not deck" ;;
+              tests/test_capture.py tests/test_contact.py tests/test_scan.py -k "not deck" ;;
     truck)  timeout ${T_truck:-300} python3 benchmarks/bench_cycle.py --kinds truck --sizes 166783 --kernels --shells ${SHELLS:-both} --concurrent ${CONC:-both} ;;
     shell)  timeout ${T_shell:-200} python3 benchmarks/bench_cycle.py --kinds shell --sizes 1000000 --kernels --shells ${SHELLS:-both} ;;
     tube200) timeout ${T_tube200:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --kernels --shells ${SHELLS:-both} --concurrent ${CONC:-both} ;;
