@@ -25,7 +25,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from bench_kernel_variants import load_variant  # noqa: E402  (a kernel module from another source)
 MODULES = ["solid_hex", "shell_bt", "beam", "discrete", "pressure", "contact", "constraints", "time_step",
-           "rigid_body", "nodes", "rigid_wall"]
+           "rigid_body", "nodes", "rigid_wall", "scan"]
 EIATTR_REGCOUNT = 0x2F
 REGS_PER_SM, THREADS_PER_SM, REG_UNIT = 65536, 2048, 256
 

@@ -338,12 +338,16 @@ def motion_margin(margin: float, hd: float):
     return mg
 
 
+motion_bounds = wp.types.vector(8, wp.float32)
+"""The trigger's block reduction: (-lo, hi, far, 0), so that one component-wise maximum reduces all."""
+
+
 @wp.func
-def block_axis_bounds(lo: wp.vec3, hi: wp.vec3):
-    # per axis the least lo and the largest hi over the block's threads (tile reductions)
-    a = wp.vec3(wp.tile_min(wp.tile(lo[0]))[0], wp.tile_min(wp.tile(lo[1]))[0], wp.tile_min(wp.tile(lo[2]))[0])
-    b = wp.vec3(wp.tile_max(wp.tile(hi[0]))[0], wp.tile_max(wp.tile(hi[1]))[0], wp.tile_max(wp.tile(hi[2]))[0])
-    return a, b
+def block_motion_bounds(lo: wp.vec3, hi: wp.vec3, far: float):
+    # per axis the least lo and the largest hi, and the largest far, over the block's threads: one
+    # tile reduction of a vector (one pass through shared memory, not seven)
+    m = wp.tile_reduce(wp.max, wp.tile(motion_bounds(-lo[0], -lo[1], -lo[2], hi[0], hi[1], hi[2], far, 0.0), preserve_type=True))[0]
+    return wp.vec3(-m[0], -m[1], -m[2]), wp.vec3(m[3], m[4], m[5]), m[6]
 
 
 @wp.kernel
@@ -353,7 +357,7 @@ def contact_motion_block_bounds(x: wp.array(dtype=wp.vec3d), x_ref: wp.array(dty
     """Over the contact nodes [b SPEED_CHUNK, (b + 1) SPEED_CHUNK) and their displacements since the
     last rebuild d = x - x_ref [mm]: lo[b], hi[b] the per-axis least and largest, far[b] the largest
     |d - c| from a common point c (the last check's centre) (launch_tiled, SPEED_BLOCK threads:
-    strided coalesced reads, tile reductions; no single-address atomic)."""
+    strided coalesced reads, one tile reduction; no single-address atomic)."""
     b, lane = wp.tid()
     c = centre[0]
     l = wp.vec3(1.0e30, 1.0e30, 1.0e30)
@@ -367,8 +371,7 @@ def contact_motion_block_bounds(x: wp.array(dtype=wp.vec3d), x_ref: wp.array(dty
         h = wp.max(h, d)
         r = wp.max(r, wp.length(d - c))
         i += wp.block_dim()
-    l, h = block_axis_bounds(l, h)
-    r = wp.tile_max(wp.tile(r))[0]
+    l, h, r = block_motion_bounds(l, h, r)
     if lane == 0:
         lo[b] = l
         hi[b] = h
@@ -393,8 +396,7 @@ def contact_rebuild_due(lo: wp.array(dtype=wp.vec3), hi: wp.array(dtype=wp.vec3)
         h = wp.max(h, hi[i])
         r = wp.max(r, far[i])
         i += wp.block_dim()
-    l, h = block_axis_bounds(l, h)
-    r = wp.tile_max(wp.tile(r))[0]
+    l, h, r = block_motion_bounds(l, h, r)
     if lane == 0:
         mg = margin[0]
         moved = wp.min(wp.length(h - l), 2.0 * r)
