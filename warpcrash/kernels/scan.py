@@ -3,8 +3,9 @@ conditional graph node's body, where CUDA admits no memory node: Warp's array_sc
 radix_sort_pairs allocate their CUB temporaries at each call, as graph allocations when captured).
 
 Three launches over SCAN_CHUNK-int blocks: each block's total (a tile sum), one block's exclusive
-scan of the totals (tile scans with a carry), each block's own scan plus its offset. Integer sums:
-the result does not depend on the order of anything.
+scan of the totals, each block's own scan from its offset (the last two one kernel, int_block_scan:
+tile scans of SCAN_BLOCK ints with a carry). Integer sums: the result does not depend on the order
+of anything.
 """
 import warp as wp
 
@@ -37,32 +38,15 @@ def block_exclusive_scan(v: int):
 
 
 @wp.kernel
-def int_block_offsets(totals: wp.array(dtype=int), nb: int, offsets: wp.array(dtype=int)):
-    """offsets[b] = sum of totals[:b]: one block, SCAN_BLOCK totals at a time with a carry."""
-    _b, lane = wp.tid()
-    carry = int(0)
-    base = int(0)
-    while base < nb:
-        i = base + lane
-        v = int(0)
-        if i < nb:
-            v = totals[i]
-        ex, tot = block_exclusive_scan(v)
-        if i < nb:
-            offsets[i] = carry + ex
-        carry += tot
-        base += wp.block_dim()
-
-
-@wp.kernel
-def int_block_scan(a: wp.array(dtype=int), n: int, offsets: wp.array(dtype=int), out: wp.array(dtype=int),
+def int_block_scan(a: wp.array(dtype=int), n: int, chunk: int, offsets: wp.array(dtype=int), out: wp.array(dtype=int),
                    out2: wp.array(dtype=int)):
-    """out[i] = out2[i] = sum of a[:i] (exclusive), block b's part from offsets[b]; out2 may be a
-    itself (each lane reads a[i] before it writes index i)."""
+    """out[i] = out2[i] = offsets[b] + sum of a[b chunk:i] over block b's [b chunk, (b + 1) chunk),
+    SCAN_BLOCK ints at a time with a carry: with offsets the sums of the blocks before, the
+    exclusive prefix sums of a. out2 may be a itself (each lane reads a[i] before it writes i)."""
     b, lane = wp.tid()
     carry = offsets[b]
-    base = b * SCAN_CHUNK
-    end = wp.min(base + SCAN_CHUNK, n)
+    base = b * chunk
+    end = wp.min(base + chunk, n)
     while base < end:
         i = base + lane
         v = int(0)
@@ -84,6 +68,7 @@ class IntScan:
         self.blocks = max((self.n + SCAN_CHUNK - 1) // SCAN_CHUNK, 1)
         self.totals = wp.zeros(self.blocks, dtype=int, device=device)
         self.offsets = wp.zeros(self.blocks, dtype=int, device=device)
+        self.zero = wp.zeros(1, dtype=int, device=device)
         self.device = device
 
     def __call__(self, a, out, out2=None) -> None:
@@ -91,7 +76,8 @@ class IntScan:
         dev = self.device
         wp.launch_tiled(int_block_totals, dim=[self.blocks], inputs=[a, self.n], outputs=[self.totals],
                         block_dim=SCAN_BLOCK, device=dev)
-        wp.launch_tiled(int_block_offsets, dim=[1], inputs=[self.totals, self.blocks], outputs=[self.offsets],
-                        block_dim=SCAN_BLOCK, device=dev)
-        wp.launch_tiled(int_block_scan, dim=[self.blocks], inputs=[a, self.n, self.offsets],
+        # the blocks' offsets: the totals scanned by one block, then each block's own scan from its offset
+        wp.launch_tiled(int_block_scan, dim=[1], inputs=[self.totals, self.blocks, self.blocks, self.zero],
+                        outputs=[self.offsets, self.offsets], block_dim=SCAN_BLOCK, device=dev)
+        wp.launch_tiled(int_block_scan, dim=[self.blocks], inputs=[a, self.n, SCAN_CHUNK, self.offsets],
                         outputs=[out, out if out2 is None else out2], block_dim=SCAN_BLOCK, device=dev)
