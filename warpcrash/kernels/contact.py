@@ -483,6 +483,14 @@ def candidate_at(cs: ContactSurface, g: SegmentGrid, n: int, side: int, j: int, 
     return s
 
 
+@wp.func
+def overflow_node(overflow: wp.array(dtype=int), ovf_nodes: wp.array(dtype=int), ovf_count: wp.array(dtype=int), i: int):
+    # slave node i's candidates did not fit: counted once in the run's total, and onto the list of
+    # nodes the cycle walks the grid for (contact_overflow_nodes)
+    wp.atomic_add(overflow, 0, 1)
+    ovf_nodes[wp.atomic_add(ovf_count, 0, 1)] = i
+
+
 @wp.kernel
 def contact_candidates(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.vec3d),
                        cand: wp.array2d(dtype=int), cand_count: wp.array(dtype=int), kept: wp.array(dtype=int),
@@ -513,8 +521,7 @@ def contact_candidates(cs: ContactSurface, g: SegmentGrid, x: wp.array(dtype=wp.
                         c += 1
                 ix = next_cell_x(ix, d)
     if c > cap:
-        wp.atomic_add(overflow, 0, 1)
-        ovf_nodes[wp.atomic_add(ovf_count, 0, 1)] = i
+        overflow_node(overflow, ovf_nodes, ovf_count, i)
         c = -1
     cand_count[i] = c
     kept[i] = wp.max(c, 0)
@@ -534,8 +541,7 @@ def candidate_pairs(cand: wp.array2d(dtype=int), start: wp.array(dtype=int), can
     at = start[i]
     if at + c > pair_seg.shape[0]:
         cand_count[i] = -1
-        wp.atomic_add(overflow, 0, 1)
-        ovf_nodes[wp.atomic_add(ovf_count, 0, 1)] = i
+        overflow_node(overflow, ovf_nodes, ovf_count, i)
         return
     for j in range(c):
         pair_seg[at + j] = cand[i, j]
