@@ -32,9 +32,10 @@ def int_block_totals(a: wp.array(dtype=int), n: int, totals: wp.array(dtype=int)
 
 @wp.func
 def block_exclusive_scan(v: int):
-    # this lane's exclusive prefix of v over the block's lanes, and the block's total (a tile scan)
-    inc = wp.untile(wp.tile_scan_inclusive(wp.tile(v)))
-    return inc - v, wp.tile_sum(wp.tile(v))[0]
+    # this lane's exclusive prefix of v over the block's lanes, and the block's total (the last
+    # lane's inclusive prefix), from one tile scan
+    inc = wp.tile_scan_inclusive(wp.tile(v))
+    return wp.untile(inc) - v, inc[wp.block_dim() - 1]
 
 
 @wp.kernel
