@@ -37,7 +37,7 @@ from .kernels.constraints import (joint_pair_forces, joint_stiffness_torques, sp
 from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, candidate_pair_penetrations, candidate_pairs,
                               contact_candidates, contact_nodes_to_segments,
                               contact_overflow_nodes, grid_cell_fill, grid_cell_keys, grid_cell_order, grid_query_radius, segment_centroids,
-                              SPEED_BLOCK, SPEED_CHUNK, contact_margin_finalize, contact_motion_block_bounds,
+                              MOTION_CHUNK, SPEED_BLOCK, SPEED_CHUNK, contact_margin_finalize, contact_motion_block_bounds,
                               contact_motion_reference, contact_rebuild_due, node_speed_block_max)
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import (SHELL_BLOCK, SHELL_CPU_POINTS, ShellSections, shell_bt_forces, shell_point_stresses, shell_rates,
@@ -225,7 +225,7 @@ class ExplicitSolver:
                                          + [c.seg_nodes.numpy().ravel() for c in model.contacts])).astype(np.int32)
         self._motion_nodes = wp.array(nodes, dtype=int, device=model.device)
         self._motion_ref = wp.zeros(len(nodes), dtype=wp.vec3d, device=model.device)
-        nb = max((len(nodes) + SPEED_CHUNK - 1) // SPEED_CHUNK, 1)
+        nb = max((len(nodes) + MOTION_CHUNK - 1) // MOTION_CHUNK, 1)
         self._motion_lo = wp.zeros(nb, dtype=wp.vec3, device=model.device)
         self._motion_hi = wp.zeros(nb, dtype=wp.vec3, device=model.device)
         self._motion_far = wp.zeros(nb, dtype=float, device=model.device)
@@ -384,7 +384,7 @@ class ExplicitSolver:
         """Whether the broad phase is due (contact_rebuild_due), into a device flag."""
         m = self.model
         nb = self._motion_lo.shape[0]
-        wp.launch_tiled(contact_motion_block_bounds, dim=[nb], inputs=[s.x, self._motion_ref, self._motion_nodes, self._motion_centre],
+        wp.launch_tiled(contact_motion_block_bounds, dim=[nb], inputs=[s.x, self._motion_ref, self._motion_nodes, self._motion_centre, MOTION_CHUNK],
                         outputs=[self._motion_lo, self._motion_hi, self._motion_far], block_dim=SPEED_BLOCK, device=m.device)
         wp.launch_tiled(contact_rebuild_due, dim=[1],
                         inputs=[self._motion_lo, self._motion_hi, self._motion_far, self.contact_margin, self._hd_min],

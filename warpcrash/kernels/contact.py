@@ -34,6 +34,7 @@ MARGIN_SAFETY = 4.0  # motion margin = MARGIN_SAFETY x cycles between rebuilds x
 MARGIN_FLOOR = 0.2  # smallest margin, in half diagonals of the segment (from rest, contact kicks)
 SPEED_BLOCK = 256  # threads per block of node_speed_block_max
 SPEED_CHUNK = 4 * SPEED_BLOCK  # nodes per block
+MOTION_CHUNK = SPEED_BLOCK  # contact nodes per block of the rebuild trigger (one per thread: it runs every cycle, so its load latency counts)
 
 
 @wp.func
@@ -352,9 +353,9 @@ def block_motion_bounds(lo: wp.vec3, hi: wp.vec3, far: float):
 
 @wp.kernel
 def contact_motion_block_bounds(x: wp.array(dtype=wp.vec3d), x_ref: wp.array(dtype=wp.vec3d), nodes: wp.array(dtype=int),
-                                centre: wp.array(dtype=wp.vec3), lo: wp.array(dtype=wp.vec3), hi: wp.array(dtype=wp.vec3),
+                                centre: wp.array(dtype=wp.vec3), chunk: int, lo: wp.array(dtype=wp.vec3), hi: wp.array(dtype=wp.vec3),
                                 far: wp.array(dtype=float)):
-    """Over the contact nodes [b SPEED_CHUNK, (b + 1) SPEED_CHUNK) and their displacements since the
+    """Over the contact nodes [b chunk, (b + 1) chunk) (MOTION_CHUNK) and their displacements since the
     last rebuild d = x - x_ref [mm]: lo[b], hi[b] the per-axis least and largest, far[b] the largest
     |d - c| from a common point c (the last check's centre) (launch_tiled, SPEED_BLOCK threads:
     strided coalesced reads, one tile reduction; no single-address atomic)."""
@@ -363,8 +364,8 @@ def contact_motion_block_bounds(x: wp.array(dtype=wp.vec3d), x_ref: wp.array(dty
     l = wp.vec3(1.0e30, 1.0e30, 1.0e30)
     h = -l
     r = float(0.0)
-    i = b * SPEED_CHUNK + lane
-    end = wp.min((b + 1) * SPEED_CHUNK, nodes.shape[0])
+    i = b * chunk + lane
+    end = wp.min((b + 1) * chunk, nodes.shape[0])
     while i < end:
         d = wp.vec3(x[nodes[i]] - x_ref[i])
         l = wp.min(l, d)
