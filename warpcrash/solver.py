@@ -15,8 +15,8 @@ read, so it can be captured in a CUDA graph:
                tied_slave_motion                                 (tied slaves at their segment points)
     walls    : wall_force_block_sum -> moving_wall_update       (moving rigid walls only)
 
-With contact, each cycle's contact task begins with update_contact_candidates: contact_motion_block_bounds
--> contact_rebuild_due (the contact nodes' relative motion since the last rebuild against the
+With contact, each cycle begins with update_contact_candidates: contact_motion_block_bounds
+-> contact_rebuild_due (a branch beside the clear, cycle_start) (the contact nodes' relative motion since the last rebuild against the
 candidates' motion margin) -> wp.capture_if (a conditional graph node) -> the broad-phase rebuild
 (segment centroids, grid_cell_keys -> a scan -> grid_cell_fill -> grid_cell_order; contact_candidates -> scan ->
 candidate_pairs: every slave node's candidate segments as (segment, node) pairs); then
@@ -241,6 +241,8 @@ class ExplicitSolver:
         self._streams = [wp.Stream(dev) for _ in self._force_tasks] if self.concurrent else []
         self._events = [wp.Event(dev) for _ in self._force_tasks] if self.concurrent else []
         self._fork_event = None
+        # the broad phase's trigger beside the cycle's clear (_clear_and_check)
+        self._check_stream = wp.Stream(dev) if self.concurrent and model.contacts else None
 
     def _force_sources(self) -> list:
         """The cycle's force sources present in the model: each reads the State as the cycle
@@ -379,6 +381,21 @@ class ExplicitSolver:
         margin (contact_rebuild_due), or before the first one."""
         self.contact_rebuild_check(s)
         wp.capture_if(self._rebuild_due, on_true=self.rebuild_contact, s=s)
+
+    def _clear_and_check(self, s: State) -> None:
+        """The cycle's clear (cycle_start) and the broad phase's trigger (contact_rebuild_check):
+        they touch different arrays, so on a GPU the trigger is a branch beside the clear, joined
+        before the conditional node (which no outstanding branch may straddle)."""
+        if self._check_stream is None:
+            self._clear_forces(s)
+            self.contact_rebuild_check(s)
+            return
+        main = wp.get_stream(self.model.device)
+        self._check_stream.wait_stream(main)
+        with wp.ScopedStream(self._check_stream, sync_enter=False):
+            self.contact_rebuild_check(s)
+        self._clear_forces(s)
+        main.wait_stream(self._check_stream)
 
     def contact_rebuild_check(self, s: State) -> None:
         """Whether the broad phase is due (contact_rebuild_due), into a device flag."""
@@ -564,13 +581,18 @@ class ExplicitSolver:
     def step(self, s: State, rebuild_contact: bool | None = None) -> None:
         """One cycle, in place: forces at t, dt, a = F/m, v at t+dt/2, x at t+dt. The force
         sources run as concurrent branches on a GPU (_force_tasks), in this order on the CPU.
-        rebuild_contact: None, the broad phase when it is due (update_contact_candidates); True,
-        always; False, never. It runs before the force sources fork (it reads x, v and dt as the
-        cycle starts; a conditional graph node is inserted on the capture's own stream with no
-        forked work outstanding)."""
-        self._clear_forces(s)
-        if rebuild_contact is not False and self.model.contacts:
-            (self.rebuild_contact if rebuild_contact else self.update_contact_candidates)(s)
+        rebuild_contact: None, the broad phase when it is due (update_contact_candidates: its
+        trigger a branch beside the cycle's clear, _clear_and_check); True, always; False, never.
+        It runs before the force sources fork (it reads x, v and dt as the cycle starts; a
+        conditional graph node is inserted on the capture's own stream with no forked work
+        outstanding)."""
+        if rebuild_contact is None and self.model.contacts:
+            self._clear_and_check(s)
+            wp.capture_if(self._rebuild_due, on_true=self.rebuild_contact, s=s)
+        else:
+            self._clear_forces(s)
+            if rebuild_contact and self.model.contacts:
+                self.rebuild_contact(s)
         self._run_tasks(s, self._force_tasks)
         self._tie_transfer(s)  # last: the tied slaves' whole force to their segments
         self.time_step(s)
