@@ -33,6 +33,8 @@
 #   nsbcs   bench_cycle.py, the fine truck and the 200k tube at NSBCS values $NSBCS (default 10,40: the margin covers that many cycles)
 #   cmp     bench_cycle.py, the fine truck and the 200k tube (--cycles $CYCLES, default 2000), for this tree and
 #           then for each older tree in $BASES (folders holding warpcrash/ benchmarks/ scenarios/, e.g. git archives)
+#   cond    conditional_cost.py: the fine truck and the 200k tube, the broad phase's conditional node every
+#           cycle, every K, split into its own graph, or none ($COND_ARGS, e.g. "--every 8,16")
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=18), results in $OUT/lt
 #   idle    the fine-mesh idle run, results in $OUT/idle
 # Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).
@@ -63,6 +65,7 @@ for st in "$@"; do
     cmp)    for d in . ${BASES:-}; do echo "== tree $d"; (cd "$d" && export PYTHONPATH="$PWD:${PYTHONPATH}" &&
               timeout ${T_cmp:-300} python3 benchmarks/bench_cycle.py --kinds truck --sizes 166783 --cycles ${CYCLES:-2000} &&
               timeout ${T_cmp:-300} python3 benchmarks/bench_cycle.py --kinds tube --sizes 200000 --precrush 0.3 --cycles ${CYCLES:-2000}); done ;;
+    cond)   timeout ${T_cond:-300} python3 benchmarks/conditional_cost.py ${COND_ARGS:-} ;;
     variants) timeout ${T_variants:-300} python3 benchmarks/bench_kernel_variants.py --n 1000000 \
               --only "base,block 256,block 64,maxreg 168/128,maxreg 128/256,maxreg 128/128,maxreg 96/128,${VONLY:-}" ${VEXTRA:-} ;;
     shellcmp) timeout ${T_shellcmp:-200} python3 benchmarks/bench_kernel_variants.py --n 1000000 \
