@@ -341,7 +341,7 @@ def main():
             print(f"  the truck (20k elements): {captured_equals_uncaptured(dev, 20000, 300, build_truck):.2e}; "
                   f"both serial {captured_equals_uncaptured(dev, 20000, 300, build_truck, (False, False)):.2e}; "
                   f"both concurrent {captured_equals_uncaptured(dev, 20000, 300, build_truck, (True, True)):.2e}")
-    print("stage columns: device us per cycle of each stage captured alone (broad = a rebuild x the rebuilds per cycle of the timed run; chk = its trigger, every cycle)")
+    print("stage columns: device us per cycle of each stage captured alone (broad = a rebuild x the rebuilds per cycle of the timed run; chk = its trigger, every cycle, a branch beside the force sources since session 23)")
     print(f"{'kind':>7} {'elements':>9} {'nodes':>9} {'us/cycle':>9} {'elem-cyc/s':>11} {'elem':>6} {'cont':>6} {'broad':>6} {'chk':>5} {'dt':>5} {'node':>6} {'cons':>5} {'mem MB':>7} {'floor us':>8} {'x floor':>7}")
     paths = {"fused": [False], "split": [True], "both": [False, True]}[a.shells]
     modes = {"on": [True], "off": [False], "both": [True, False]}[a.concurrent]

@@ -1,22 +1,24 @@
-"""What the broad phase's conditional graph node costs per cycle, against the same cycles without it.
+"""What the broad phase's conditional graph node and its trigger cost per cycle.
 
     python benchmarks/conditional_cost.py [--kinds truck,tube] [--cycles 2000] [--every 8,16]
 
-Session 23 (H100) measured the adaptive broad phase (a trigger and a conditional node every cycle)
-no faster than the fixed NSBCS cadence, although its rebuilds cost 37 us per cycle less: about
-15-20 us per cycle were unaccounted for. This script times, on one model and State, graphs of 64
-cycles that differ only in how the broad phase is asked for:
+Session 23 (H100) measured the adaptive broad phase (the trigger, then a conditional node, both
+before the force sources' fork) no faster than the fixed NSBCS cadence, although its rebuilds cost
+37 us per cycle less. This script's first version showed why: the trigger on the critical path
+cost 10.7 us (truck) and 11.7 us (tube) per cycle, the conditional node itself next to nothing.
+Since then the trigger is a force source (a concurrent branch that decides the next cycle's
+rebuild). Graphs of 64 cycles on one model and State, differing only in how the broad phase is
+asked for:
 
-    every cycle   the solver's own (trigger + conditional node in each cycle)
-    every K       trigger + conditional node in every K-th cycle only
-    check only    the trigger in each cycle, no conditional node, no rebuild
-    none          no trigger, no rebuild (the cycle's floor T0)
-    fixed 10      the rebuild unconditionally every 10th cycle (the NSBCS cadence, no trigger)
-    split K       a graph of the trigger + conditional node alone, then a graph of K cycles without
-                  either, launched one after the other from the host
+    every cycle     the solver's own (a conditional node each cycle; the trigger a branch)
+    every K         the conditional node in every K-th cycle only
+    no conditional  no conditional node, no rebuild (the trigger branch still runs)
+    serial trigger  as 'no conditional', plus the trigger once more before the fork (where
+                    session 22's code had it)
+    fixed 10        the rebuild unconditionally every 10th cycle (the NSBCS cadence)
 
-and prints us per cycle and the rebuilds each timed run made (the rebuild counts differ between
-variants; a rebuild costs what bench_cycle's 'broad' column says).
+and prints us per cycle and the rebuilds each timed run made (the counts differ between variants;
+a rebuild costs what bench_cycle's 'broad' column says).
 """
 from __future__ import annotations
 
@@ -36,14 +38,6 @@ def capture(solver, s, dev, ask) -> wp.Graph:
     with wp.ScopedCapture(device=dev) as cap:
         for c in range(BLOCK):
             solver.step(s, rebuild_contact=ask(c))
-    return cap.graph
-
-
-def capture_check(solver, s, dev) -> wp.Graph:
-    # the trigger and its conditional node alone
-    with wp.ScopedCapture(device=dev) as cap:
-        solver.contact_rebuild_check(s)
-        wp.capture_if(solver._rebuild_due, on_true=solver.rebuild_contact, s=s)
     return cap.graph
 
 
@@ -83,32 +77,23 @@ def main() -> None:
         graphs = {"every cycle": capture(solver, s, dev, lambda c: None)}
         for k in ks:
             graphs[f"every {k}"] = capture(solver, s, dev, lambda c, k=k: None if c % k == 0 else False)
+        graphs["no conditional"] = capture(solver, s, dev, lambda c: False)
         with wp.ScopedCapture(device=dev) as cap:
             for _ in range(BLOCK):
                 solver.contact_rebuild_check(s)
                 solver.step(s, rebuild_contact=False)
-        graphs["check only"] = cap.graph
-        graphs["none"] = capture(solver, s, dev, lambda c: False)
+        graphs["serial trigger"] = cap.graph
         graphs["fixed 10"] = capture(solver, s, dev, lambda c: c % 10 == 0)
-        gc = capture_check(solver, s, dev)
-        splits = {}
-        for k in ks:
-            with wp.ScopedCapture(device=dev) as cap:
-                for _ in range(k):
-                    solver.step(s, rebuild_contact=False)
-            splits[k] = cap.graph
         print(f"{kind}: {model.element_count} elements, {dev.name}, {a.cycles} cycles per variant")
-        print(f"  {'variant':>12} {'us/cycle':>9} {'rebuilds':>9}")
-        for name, g in graphs.items():
-            us, nr = timed(solver, s, dev, lambda g=g: (wp.capture_launch(g), BLOCK)[1], a.cycles)
-            print(f"  {name:>12} {us:9.1f} {nr:9d}", flush=True)
-        for k, g in splits.items():
-            def launch(g=g, k=k):
-                wp.capture_launch(gc)
-                wp.capture_launch(g)
-                return k
-            us, nr = timed(solver, s, dev, launch, a.cycles)
-            print(f"  {'split ' + str(k):>12} {us:9.1f} {nr:9d}", flush=True)
+        # two passes, the second in reverse order: the State moves on between the timed runs (the
+        # tube's folds grow), so a variant's time also depends on when it ran
+        res = {name: [] for name in graphs}
+        for names in (list(graphs), list(graphs)[::-1]):
+            for name in names:
+                res[name].append(timed(solver, s, dev, lambda g=graphs[name]: (wp.capture_launch(g), BLOCK)[1], a.cycles))
+        print(f"  {'variant':>14} {'us/cycle':>9} {'rebuilds':>9} {'us/cycle':>9} {'rebuilds':>9}   (first pass, reversed pass)")
+        for name, ((u0, n0), (u1, n1)) in res.items():
+            print(f"  {name:>14} {u0:9.1f} {n0:9d} {u1:9.1f} {n1:9d}", flush=True)
 
 
 if __name__ == "__main__":

@@ -542,13 +542,16 @@ def test_broad_phase_rebuilds_when_the_relative_motion_uses_up_the_margin(layout
     min(|max d - min d| per axis, 2 max |d - c|) for any common c (the solver's: the middle of
     the last check's per-axis bounds), and the candidates cover a relative motion up to m =
     clamp(4 NSBCS dt v_max, 0.2 hd, hd) (hd: the segments' half diagonal). So after the start-up
-    rebuilds (the first one has no dt yet) the broad phase runs every ceil(m / (g dt)) cycles,
-    g the growth of that bound. closing: two plates 30 mm apart, both translating at 10 mm/ms
+    rebuilds (the first one has no dt yet) the broad phase runs every
+    ceil((m - TRIGGER_LOOKAHEAD dt v_max) / (g dt)) + 1 cycles, g the growth of that bound: the
+    trigger of cycle k reads x^k and decides cycle k + 1's rebuild, so it adds the next cycle's
+    relative motion at most (2 dt v_max, twice over). closing: two plates 30 mm apart, both translating at 10 mm/ms
     along x (a common motion the candidates do not care about), the upper one closing at `speed`:
     g = speed, with m clamped at one half diagonal at 200 mm/ms and at the floor at 3.7. spreading:
     four plates side by side in a plane moving apart along +-x and +-y at `speed`: g = 2 speed
     (2 max |d - c|, c = 0), where the per-axis bounds alone would give 2 sqrt(2) speed. Exact
     integers (the ratio is kept away from an integer)."""
+    from warpcrash.kernels.contact import TRIGGER_LOOKAHEAD
     from warpcrash.solver import ExplicitSolver
 
     b = wc.ModelBuilder()
@@ -582,9 +585,11 @@ def test_broad_phase_rebuilds_when_the_relative_motion_uses_up_the_margin(layout
     assert np.allclose(model.contacts[0].seg_half_diag.numpy(), hd)
     m = float(np.clip(4.0 * 10 * dt * v_max, 0.2 * hd, hd))
     assert m == {"one half diagonal": hd, "floor": 0.2 * hd}[clamp]
-    ratio = m / (growth * dt)
+    # the trigger at cycle k (x^k) decides cycle k + 1's broad phase: due when the bound plus the
+    # next cycle's motion at most, TRIGGER_LOOKAHEAD dt v_max, reaches m
+    ratio = (m - TRIGGER_LOOKAHEAD * dt * v_max) / (growth * dt)
     assert abs(ratio - round(ratio)) > 0.05
-    every = int(np.ceil(ratio))
+    every = int(np.ceil(ratio)) + 1
     counts = []
     for _ in range(4 * every):
         solver.step(s)

@@ -15,12 +15,14 @@ read, so it can be captured in a CUDA graph:
                tied_slave_motion                                 (tied slaves at their segment points)
     walls    : wall_force_block_sum -> moving_wall_update       (moving rigid walls only)
 
-With contact, each cycle begins with update_contact_candidates: contact_motion_block_bounds
--> contact_rebuild_due (a branch beside the clear, cycle_start) (the contact nodes' relative motion since the last rebuild against the
-candidates' motion margin) -> wp.capture_if (a conditional graph node) -> the broad-phase rebuild
+With contact, each cycle begins with wp.capture_if (a conditional graph node) on the flag that the
+last cycle's trigger set -> the broad-phase rebuild
 (segment centroids, grid_cell_keys -> a scan -> grid_cell_fill -> grid_cell_order; contact_candidates -> scan ->
 candidate_pairs: every slave node's candidate segments as (segment, node) pairs); then
-candidate_pair_penetrations -> contact_nodes_to_segments.
+candidate_pair_penetrations -> contact_nodes_to_segments. The trigger is a force source of its
+own (a concurrent branch): contact_motion_block_bounds -> contact_rebuild_due (the contact nodes'
+relative motion since the last rebuild, plus the next cycle's at most, against the candidates'
+motion margin) sets the flag for the next cycle.
 """
 from __future__ import annotations
 
@@ -37,7 +39,7 @@ from .kernels.constraints import (joint_pair_forces, joint_stiffness_torques, sp
 from .kernels.contact import (CONTACT_BLOCK, ContactFields, ContactSurface, SegmentGrid, candidate_pair_penetrations, candidate_pairs,
                               contact_candidates, contact_nodes_to_segments,
                               contact_overflow_nodes, grid_cell_fill, grid_cell_keys, grid_cell_order, grid_query_radius, segment_centroids,
-                              MOTION_CHUNK, SPEED_BLOCK, SPEED_CHUNK, contact_margin_finalize, contact_motion_block_bounds,
+                              MOTION_CHUNK, SPEED_BLOCK, SPEED_CHUNK, contact_margin_finalize, contact_motion_block_bounds, motion_bounds,
                               contact_motion_reference, contact_rebuild_due, node_speed_block_max)
 from .kernels.discrete import discrete_forces
 from .kernels.shell_bt import (SHELL_BLOCK, SHELL_CPU_POINTS, ShellSections, shell_bt_forces, shell_point_stresses, shell_rates,
@@ -226,12 +228,10 @@ class ExplicitSolver:
         self._motion_nodes = wp.array(nodes, dtype=int, device=model.device)
         self._motion_ref = wp.zeros(len(nodes), dtype=wp.vec3d, device=model.device)
         nb = max((len(nodes) + MOTION_CHUNK - 1) // MOTION_CHUNK, 1)
-        self._motion_lo = wp.zeros(nb, dtype=wp.vec3, device=model.device)
-        self._motion_hi = wp.zeros(nb, dtype=wp.vec3, device=model.device)
-        self._motion_far = wp.zeros(nb, dtype=float, device=model.device)
+        self._motion_bounds = wp.zeros(nb, dtype=motion_bounds, device=model.device)
         self._motion_centre = wp.zeros(1, dtype=wp.vec3, device=model.device)
         self._hd_min = float(min((c.seg_half_diag.numpy().min() for c in model.contacts if c.seg_half_diag.shape[0]), default=0.0))
-        self._rebuild_due = wp.zeros(1, dtype=wp.int32, device=model.device)
+        self._rebuild_due = wp.ones(1, dtype=wp.int32, device=model.device)  # (set by each cycle's trigger for the next; first: due)
         self.contact_rebuilds = wp.zeros(1, dtype=int, device=model.device)  # broad-phase rebuilds so far
         self._prescribed_speed = prescribed_speed_bound(model) if model.contacts else 0.0
         # per interface: slave nodes that had more candidates than CONTACT_CANDIDATES (summed over rebuilds)
@@ -241,8 +241,6 @@ class ExplicitSolver:
         self._streams = [wp.Stream(dev) for _ in self._force_tasks] if self.concurrent else []
         self._events = [wp.Event(dev) for _ in self._force_tasks] if self.concurrent else []
         self._fork_event = None
-        # the broad phase's trigger beside the cycle's clear (_clear_and_check)
-        self._check_stream = wp.Stream(dev) if self.concurrent and model.contacts else None
 
     def _force_sources(self) -> list:
         """The cycle's force sources present in the model: each reads the State as the cycle
@@ -254,7 +252,8 @@ class ExplicitSolver:
                  (self._shell_forces, m.shell_count), (self._pressure_forces, m.pr_shells.shape[0]),
                  (self._beam_forces, m.beam_count), (self._contact_interfaces, len(m.contacts)),
                  (self._penalty_constraints, m.joint_pair_count + m.weld_count + m.tpen_count),
-                 (self._rigid_body_loads, m.rigid_count and m.joint_stiffness_count)]
+                 (self._rigid_body_loads, m.rigid_count and m.joint_stiffness_count),
+                 (self.contact_rebuild_check, len(m.contacts))]
         return [fn for fn, n in tasks if n]
 
     def _run_tasks(self, s: State, tasks: list) -> None:
@@ -376,35 +375,25 @@ class ExplicitSolver:
                             outputs=[s.bm_torque, s.bm_ie, s.bm_failed, s.f, s.moment], block_dim=BEAM_BLOCK, device=m.device)
 
     def update_contact_candidates(self, s: State) -> None:
-        """The broad phase when it is due (a conditional graph node when captured): when the contact
-        nodes' relative motion since the last rebuild may have used up the candidates' motion
-        margin (contact_rebuild_due), or before the first one."""
-        self.contact_rebuild_check(s)
+        """The broad phase when the last cycle's trigger asked for it (a conditional graph node when
+        captured; the first cycle always), then this cycle's trigger (contact_rebuild_check), which
+        decides the next cycle's."""
         wp.capture_if(self._rebuild_due, on_true=self.rebuild_contact, s=s)
-
-    def _clear_and_check(self, s: State) -> None:
-        """The cycle's clear (cycle_start) and the broad phase's trigger (contact_rebuild_check):
-        they touch different arrays, so on a GPU the trigger is a branch beside the clear, joined
-        before the conditional node (which no outstanding branch may straddle)."""
-        if self._check_stream is None:
-            self._clear_forces(s)
-            self.contact_rebuild_check(s)
-            return
-        main = wp.get_stream(self.model.device)
-        self._check_stream.wait_stream(main)
-        with wp.ScopedStream(self._check_stream, sync_enter=False):
-            self.contact_rebuild_check(s)
-        self._clear_forces(s)
-        main.wait_stream(self._check_stream)
+        self.contact_rebuild_check(s)
 
     def contact_rebuild_check(self, s: State) -> None:
-        """Whether the broad phase is due (contact_rebuild_due), into a device flag."""
+        """The broad phase's trigger: whether the next cycle must rebuild the candidates, from this
+        cycle's x^n and v^{n-1/2} (contact_rebuild_due), into a device flag. It reads the State as
+        the cycle starts and writes only its own arrays, so in step() it is one of the force
+        sources' concurrent branches, off the cycle's critical path (session 23, H100: the
+        trigger before the fork cost the cycle 10.7-11.7 us)."""
         m = self.model
-        nb = self._motion_lo.shape[0]
-        wp.launch_tiled(contact_motion_block_bounds, dim=[nb], inputs=[s.x, self._motion_ref, self._motion_nodes, self._motion_centre, MOTION_CHUNK],
-                        outputs=[self._motion_lo, self._motion_hi, self._motion_far], block_dim=SPEED_BLOCK, device=m.device)
+        nb = self._motion_bounds.shape[0]
+        wp.launch_tiled(contact_motion_block_bounds, dim=[nb],
+                        inputs=[s.x, s.v, self._motion_ref, self._motion_nodes, self._motion_centre, MOTION_CHUNK],
+                        outputs=[self._motion_bounds], block_dim=SPEED_BLOCK, device=m.device)
         wp.launch_tiled(contact_rebuild_due, dim=[1],
-                        inputs=[self._motion_lo, self._motion_hi, self._motion_far, self.contact_margin, self._hd_min],
+                        inputs=[self._motion_bounds, self.contact_margin, self._hd_min, self._prescribed_speed, s.dt],
                         outputs=[self._rebuild_due, self._motion_centre], block_dim=SPEED_BLOCK, device=m.device)
 
     def rebuild_contact(self, s: State) -> None:
@@ -581,18 +570,17 @@ class ExplicitSolver:
     def step(self, s: State, rebuild_contact: bool | None = None) -> None:
         """One cycle, in place: forces at t, dt, a = F/m, v at t+dt/2, x at t+dt. The force
         sources run as concurrent branches on a GPU (_force_tasks), in this order on the CPU.
-        rebuild_contact: None, the broad phase when it is due (update_contact_candidates: its
-        trigger a branch beside the cycle's clear, _clear_and_check); True, always; False, never.
+        rebuild_contact: None, the broad phase when the last cycle's trigger asked for it (the
+        trigger, contact_rebuild_check, is one of the force sources); True, always; False, never.
         It runs before the force sources fork (it reads x, v and dt as the cycle starts; a
         conditional graph node is inserted on the capture's own stream with no forked work
         outstanding)."""
-        if rebuild_contact is None and self.model.contacts:
-            self._clear_and_check(s)
-            wp.capture_if(self._rebuild_due, on_true=self.rebuild_contact, s=s)
-        else:
-            self._clear_forces(s)
-            if rebuild_contact and self.model.contacts:
+        self._clear_forces(s)
+        if rebuild_contact is not False and self.model.contacts:
+            if rebuild_contact:
                 self.rebuild_contact(s)
+            else:
+                wp.capture_if(self._rebuild_due, on_true=self.rebuild_contact, s=s)
         self._run_tasks(s, self._force_tasks)
         self._tie_transfer(s)  # last: the tied slaves' whole force to their segments
         self.time_step(s)

@@ -35,6 +35,8 @@ MARGIN_FLOOR = 0.2  # smallest margin, in half diagonals of the segment (from re
 SPEED_BLOCK = 256  # threads per block of node_speed_block_max
 SPEED_CHUNK = 4 * SPEED_BLOCK  # nodes per block
 MOTION_CHUNK = SPEED_BLOCK  # contact nodes per block of the rebuild trigger (one per thread: it runs every cycle, so its load latency counts)
+TRIGGER_LOOKAHEAD = 4.0  # the trigger reads x^n and decides cycle n+1's broad phase: it adds the next cycle's relative
+# motion, at most 2 dt max|v|, counted twice over (for that cycle's change of v and dt)
 
 
 @wp.func
@@ -340,67 +342,74 @@ def motion_margin(margin: float, hd: float):
 
 
 motion_bounds = wp.types.vector(8, wp.float32)
-"""The trigger's block reduction: (-lo, hi, far, 0), so that one component-wise maximum reduces all."""
+"""The trigger's block reduction: (-lo, hi, far, speed), so that one component-wise maximum reduces all."""
 
 
 @wp.func
-def block_motion_bounds(lo: wp.vec3, hi: wp.vec3, far: float):
-    # per axis the least lo and the largest hi, and the largest far, over the block's threads: one
-    # tile reduction of a vector (one pass through shared memory, not seven)
-    m = wp.tile_reduce(wp.max, wp.tile(motion_bounds(-lo[0], -lo[1], -lo[2], hi[0], hi[1], hi[2], far, 0.0), preserve_type=True))[0]
-    return wp.vec3(-m[0], -m[1], -m[2]), wp.vec3(m[3], m[4], m[5]), m[6]
+def block_motion_bounds(lo: wp.vec3, hi: wp.vec3, far: float, speed: float):
+    # per axis the least lo and the largest hi, the largest far and speed, over the block's threads:
+    # one tile reduction of a vector (one pass through shared memory, not eight)
+    m = wp.tile_reduce(wp.max, wp.tile(motion_bounds(-lo[0], -lo[1], -lo[2], hi[0], hi[1], hi[2], far, speed), preserve_type=True))[0]
+    return wp.vec3(-m[0], -m[1], -m[2]), wp.vec3(m[3], m[4], m[5]), m[6], m[7]
 
 
 @wp.kernel
-def contact_motion_block_bounds(x: wp.array(dtype=wp.vec3d), x_ref: wp.array(dtype=wp.vec3d), nodes: wp.array(dtype=int),
-                                centre: wp.array(dtype=wp.vec3), chunk: int, lo: wp.array(dtype=wp.vec3), hi: wp.array(dtype=wp.vec3),
-                                far: wp.array(dtype=float)):
+def contact_motion_block_bounds(x: wp.array(dtype=wp.vec3d), v: wp.array(dtype=wp.vec3d), x_ref: wp.array(dtype=wp.vec3d),
+                                nodes: wp.array(dtype=int), centre: wp.array(dtype=wp.vec3), chunk: int,
+                                bounds: wp.array(dtype=motion_bounds)):
     """Over the contact nodes [b chunk, (b + 1) chunk) (MOTION_CHUNK) and their displacements since the
-    last rebuild d = x - x_ref [mm]: lo[b], hi[b] the per-axis least and largest, far[b] the largest
-    |d - c| from a common point c (the last check's centre) (launch_tiled, SPEED_BLOCK threads:
-    strided coalesced reads, one tile reduction; no single-address atomic)."""
+    last rebuild d = x - x_ref [mm]: bounds[b] = (-lo, hi, far, speed), lo and hi the per-axis least
+    and largest d, far the largest |d - c| from a common point c (the last check's centre), speed
+    the largest |v| [mm/ms] (launch_tiled, SPEED_BLOCK threads: coalesced reads, one tile
+    reduction; no single-address atomic)."""
     b, lane = wp.tid()
     c = centre[0]
     l = wp.vec3(1.0e30, 1.0e30, 1.0e30)
     h = -l
     r = float(0.0)
+    sp = float(0.0)
     i = b * chunk + lane
     end = wp.min((b + 1) * chunk, nodes.shape[0])
     while i < end:
-        d = wp.vec3(x[nodes[i]] - x_ref[i])
+        k = nodes[i]
+        d = wp.vec3(x[k] - x_ref[i])
         l = wp.min(l, d)
         h = wp.max(h, d)
         r = wp.max(r, wp.length(d - c))
+        sp = wp.max(sp, wp.length(wp.vec3(v[k])))
         i += wp.block_dim()
-    l, h, r = block_motion_bounds(l, h, r)
+    l, h, r, sp = block_motion_bounds(l, h, r, sp)
     if lane == 0:
-        lo[b] = l
-        hi[b] = h
-        far[b] = r
+        bounds[b] = motion_bounds(-l[0], -l[1], -l[2], h[0], h[1], h[2], r, sp)
 
 
 @wp.kernel
-def contact_rebuild_due(lo: wp.array(dtype=wp.vec3), hi: wp.array(dtype=wp.vec3), far: wp.array(dtype=float),
-                        margin: wp.array(dtype=float), hd_min: float, due: wp.array(dtype=int), centre: wp.array(dtype=wp.vec3)):
-    """due[0] = 1 when the candidates may miss a pair: any two contact nodes' relative motion since
-    the last rebuild is |d_i - d_j| <= min(|max d - min d| (per axis), 2 max |d - c|) for any common
-    c, and the candidates cover a relative motion up to the smallest segment's motion margin,
-    motion_margin(margin, hd_min); or when that rebuild had no dt yet (margin < 0). The middle of
-    the per-axis bounds becomes the next check's c (it follows a common translation). One block."""
+def contact_rebuild_due(bounds: wp.array(dtype=motion_bounds), margin: wp.array(dtype=float), hd_min: float,
+                        v_prescribed: float, dt: wp.array(dtype=float), due: wp.array(dtype=int), centre: wp.array(dtype=wp.vec3)):
+    """due[0] = 1 when the candidates may miss a pair by the next cycle: any two contact nodes'
+    relative motion since the last rebuild is |d_i - d_j| <= min(|max d - min d| (per axis),
+    2 max |d - c|) for any common c; the next cycle adds at most 2 dt max(max |v|, the largest
+    prescribed speed), TRIGGER_LOOKAHEAD / 2 times over; and the candidates cover a relative motion
+    up to the smallest segment's motion margin, motion_margin(margin, hd_min). Also due when that
+    rebuild had no dt yet (margin < 0). The middle of the per-axis bounds becomes the next check's
+    c (it follows a common translation). One block."""
     _b, lane = wp.tid()
     l = wp.vec3(1.0e30, 1.0e30, 1.0e30)
     h = -l
     r = float(0.0)
+    sp = float(0.0)
     i = lane
-    while i < lo.shape[0]:
-        l = wp.min(l, lo[i])
-        h = wp.max(h, hi[i])
-        r = wp.max(r, far[i])
+    while i < bounds.shape[0]:
+        q = bounds[i]
+        l = wp.min(l, wp.vec3(-q[0], -q[1], -q[2]))
+        h = wp.max(h, wp.vec3(q[3], q[4], q[5]))
+        r = wp.max(r, q[6])
+        sp = wp.max(sp, q[7])
         i += wp.block_dim()
-    l, h, r = block_motion_bounds(l, h, r)
+    l, h, r, sp = block_motion_bounds(l, h, r, sp)
     if lane == 0:
         mg = margin[0]
-        moved = wp.min(wp.length(h - l), 2.0 * r)
+        moved = wp.min(wp.length(h - l), 2.0 * r) + TRIGGER_LOOKAHEAD * dt[1] * wp.max(sp, v_prescribed)
         due[0] = wp.where(mg < 0.0 or moved >= motion_margin(mg, hd_min), 1, 0)
         centre[0] = 0.5 * (l + h)
 
