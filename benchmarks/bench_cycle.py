@@ -293,6 +293,7 @@ def bench(n_target: int, device: str, cycles: int, bw: float, kind: str = "hex",
     return dict(
         elements=model.element_count, nodes=model.node_count, us=us, ecps=model.element_count / (us * 1e-6),
         stages=st, mem=state_bytes(model, s), floor=floor_us, dt=float(s.dt.numpy()[1]),
+        pairs=sum(int(cp.kept.numpy().sum()) for cp in solver._cands),  # candidate pairs at the end of the timed run
         overflow=int(solver.contact_overflow.numpy().sum()), nsbcs=solver.contact_rebuild_cycles, rebuilds=rate * cycles, kernels=prof, branches=branches, loads=loads.count,
     )
 
@@ -355,7 +356,7 @@ def main():
             print(f"{kind + ('/s' if split else '') + ('' if conc else '/1'):>7} {r['elements']:9d} {r['nodes']:9d} {r['us']:9.1f} {r['ecps']:11.3e} {st['elements']:6.1f} "
                   f"{st.get('contact', 0.0):6.1f} {st.get('broad', 0.0):6.1f} {st.get('check', 0.0):5.1f} {st['time_step']:5.1f} {st['nodes']:6.1f} "
                   f"{st.get('constraints', 0.0):5.1f} {r['mem'] / 1e6:7.1f} {r['floor']:8.1f} {ratio:7.2f}"
-                  f"   (dt {1e3 * r['dt']:.3g} us, NSBCS {r['nsbcs']}, broad phases in the timed run {r['rebuilds']:.0f}, contact overflow {r['overflow']}, module loads after warm-up {r['loads']})", flush=True)
+                  f"   (dt {1e3 * r['dt']:.3g} us, NSBCS {r['nsbcs']}, broad phases in the timed run {r['rebuilds']:.0f}, candidate pairs {r['pairs']}, contact overflow {r['overflow']}, module loads after warm-up {r['loads']})", flush=True)
             for label, ends in r["branches"]:
                 print(f"      branches ({label}) end at, us into the captured cycle: "
                       + ", ".join(f"{name} {t:.1f}" for name, t in ends))
