@@ -131,3 +131,27 @@ def test_broad_phase_is_held_by_the_graphs_as_a_conditional_node(device):
     assert solver.conditional_rebuild
     rebuilds = int(solver.contact_rebuilds.numpy()[0])
     assert 1 <= rebuilds < 640 // solver.contact_rebuild_cycles
+
+
+def test_another_state_rebuilds_the_broad_phase_at_its_first_cycle(device):
+    """The broad phase's trigger of cycle n decides cycle n+1's rebuild, and its flag belongs to
+    the solver: a second State run by the same solver (another run, a restart) must not use the
+    first State's flag and candidates. Its first cycle rebuilds, and its run equals a fresh
+    solver's (bit for bit on the CPU: the same launches; 1e-6 of the energies on a GPU)."""
+    m, solver, a = fresh("contact", device)
+    solver.advance(a, 300)
+    r0 = int(solver.contact_rebuilds.numpy()[0])
+    solver.advance(a, 1)
+    assert int(solver.contact_rebuilds.numpy()[0]) == r0  # (the sliding block does not ask every cycle)
+    b = m.state()
+    solver.advance(b, 1)
+    assert int(solver.contact_rebuilds.numpy()[0]) == r0 + 1
+    solver.advance(b, 1499)
+    _, solver2, c = fresh("contact", device)
+    solver2.advance(c, 1500)
+    eb, ec = (np.array([e.kinetic, e.internal, e.sliding, e.total]) for e in (energy_snapshot(m, b), energy_snapshot(m, c)))
+    assert abs(eb[2]) > 1e-3 * abs(eb[3])  # the block has met the plate
+    if device == "cpu":
+        assert np.array_equal(b.x.numpy(), c.x.numpy()) and np.array_equal(eb, ec)
+    else:
+        assert np.abs(eb - ec).max() <= 1e-6 * np.abs(ec).max()

@@ -27,6 +27,7 @@ motion margin) sets the flag for the next cycle.
 from __future__ import annotations
 
 import warnings
+import weakref
 
 import numpy as np
 import warp as wp
@@ -232,6 +233,7 @@ class ExplicitSolver:
         self._motion_centre = wp.zeros(1, dtype=wp.vec3, device=model.device)
         self._hd_min = float(min((c.seg_half_diag.numpy().min() for c in model.contacts if c.seg_half_diag.shape[0]), default=0.0))
         self._rebuild_due = wp.ones(1, dtype=wp.int32, device=model.device)  # (set by each cycle's trigger for the next; first: due)
+        self._trigger_state = None  # weak reference to the State the trigger last measured (_note_state)
         self.contact_rebuilds = wp.zeros(1, dtype=int, device=model.device)  # broad-phase rebuilds so far
         self._prescribed_speed = prescribed_speed_bound(model) if model.contacts else 0.0
         # per interface: slave nodes that had more candidates than CONTACT_CANDIDATES (summed over rebuilds)
@@ -380,6 +382,14 @@ class ExplicitSolver:
         decides the next cycle's."""
         wp.capture_if(self._rebuild_due, on_true=self.rebuild_contact, s=s)
         self.contact_rebuild_check(s)
+
+    def _note_state(self, s: State) -> None:
+        """Host side, outside any capture: a State other than the one the trigger last measured
+        (another run, a restart) rebuilds at its first cycle, since the trigger's flag was set
+        from the other State's motion. (After editing a State's x by hand, call rebuild_contact.)"""
+        if self.model.contacts and (self._trigger_state is None or self._trigger_state() is not s):
+            self._rebuild_due.fill_(1)
+            self._trigger_state = weakref.ref(s)
 
     def contact_rebuild_check(self, s: State) -> None:
         """The broad phase's trigger: whether the next cycle must rebuild the candidates, from this
@@ -575,6 +585,8 @@ class ExplicitSolver:
         It runs before the force sources fork (it reads x, v and dt as the cycle starts; a
         conditional graph node is inserted on the capture's own stream with no forked work
         outstanding)."""
+        if not wp.get_device(self.model.device).is_capturing:
+            self._note_state(s)
         self._clear_forces(s)
         if rebuild_contact is not False and self.model.contacts:
             if rebuild_contact:
@@ -598,6 +610,7 @@ class ExplicitSolver:
         conditional graph node."""
         dev = wp.get_device(self.model.device)
         self._failed_at_start(s)  # (allocated here, not inside a capture)
+        self._note_state(s)
         if use_graph is None:
             use_graph = True  # CUDA graphs on a GPU; Warp records and replays the launches in C++ on the CPU
         if self.model.contacts and not self._warm:
