@@ -34,7 +34,7 @@
 #   cmp     bench_cycle.py, the fine truck and the 200k tube (--cycles $CYCLES, default 2000), for this tree and
 #           then for each older tree in $BASES (folders holding warpcrash/ benchmarks/ scenarios/, e.g. git archives)
 #   cond    conditional_cost.py: the fine truck and the 200k tube, the broad phase's conditional node every
-#           cycle, every K, split into its own graph, or none ($COND_ARGS, e.g. "--every 8,16")
+#           cycle, every K, or none; the trigger once more before the fork ($COND_ARGS, e.g. "--every 8,16")
 #   lt      the fine-mesh linear track (WARPCRASH_TRUCK_H=18), results in $OUT/lt
 #   idle    the fine-mesh idle run, results in $OUT/idle
 # Each stage's time limit is T_<STAGE> seconds where set (e.g. T_lt=520).

@@ -380,8 +380,13 @@ class ExplicitSolver:
         """The broad phase when the last cycle's trigger asked for it (a conditional graph node when
         captured; the first cycle always), then this cycle's trigger (contact_rebuild_check), which
         decides the next cycle's."""
-        wp.capture_if(self._rebuild_due, on_true=self.rebuild_contact, s=s)
+        self._rebuild_when_due(s)
         self.contact_rebuild_check(s)
+
+    def _rebuild_when_due(self, s: State) -> None:
+        """The broad phase when the last cycle's trigger set the flag (a conditional graph node
+        when captured)."""
+        wp.capture_if(self._rebuild_due, on_true=self.rebuild_contact, s=s)
 
     def _note_state(self, s: State) -> None:
         """Host side, outside any capture: a State other than the one the trigger last measured
@@ -589,10 +594,7 @@ class ExplicitSolver:
             self._note_state(s)
         self._clear_forces(s)
         if rebuild_contact is not False and self.model.contacts:
-            if rebuild_contact:
-                self.rebuild_contact(s)
-            else:
-                wp.capture_if(self._rebuild_due, on_true=self.rebuild_contact, s=s)
+            (self.rebuild_contact if rebuild_contact else self._rebuild_when_due)(s)
         self._run_tasks(s, self._force_tasks)
         self._tie_transfer(s)  # last: the tied slaves' whole force to their segments
         self.time_step(s)

@@ -342,15 +342,20 @@ def motion_margin(margin: float, hd: float):
 
 
 motion_bounds = wp.types.vector(8, wp.float32)
-"""The trigger's block reduction: (-lo, hi, far, speed), so that one component-wise maximum reduces all."""
+"""The trigger's bounds (-lo, hi, far, speed), so that one component-wise maximum reduces all."""
 
 
 @wp.func
-def block_motion_bounds(lo: wp.vec3, hi: wp.vec3, far: float, speed: float):
-    # per axis the least lo and the largest hi, the largest far and speed, over the block's threads:
-    # one tile reduction of a vector (one pass through shared memory, not eight)
-    m = wp.tile_reduce(wp.max, wp.tile(motion_bounds(-lo[0], -lo[1], -lo[2], hi[0], hi[1], hi[2], far, speed), preserve_type=True))[0]
-    return wp.vec3(-m[0], -m[1], -m[2]), wp.vec3(m[3], m[4], m[5]), m[6], m[7]
+def no_motion_bounds():
+    # the identity of the component-wise maximum (lo = +inf, hi = -inf, far = speed = 0)
+    return motion_bounds(-1.0e30, -1.0e30, -1.0e30, -1.0e30, -1.0e30, -1.0e30, 0.0, 0.0)
+
+
+@wp.func
+def block_motion_bounds(q: motion_bounds):
+    # the component-wise maximum over the block's threads: one tile reduction of a vector (one
+    # pass through shared memory, not eight)
+    return wp.tile_reduce(wp.max, wp.tile(q, preserve_type=True))[0]
 
 
 @wp.kernel
@@ -364,23 +369,17 @@ def contact_motion_block_bounds(x: wp.array(dtype=wp.vec3d), v: wp.array(dtype=w
     reduction; no single-address atomic)."""
     b, lane = wp.tid()
     c = centre[0]
-    l = wp.vec3(1.0e30, 1.0e30, 1.0e30)
-    h = -l
-    r = float(0.0)
-    sp = float(0.0)
+    q = no_motion_bounds()
     i = b * chunk + lane
     end = wp.min((b + 1) * chunk, nodes.shape[0])
     while i < end:
         k = nodes[i]
         d = wp.vec3(x[k] - x_ref[i])
-        l = wp.min(l, d)
-        h = wp.max(h, d)
-        r = wp.max(r, wp.length(d - c))
-        sp = wp.max(sp, wp.length(wp.vec3(v[k])))
+        q = wp.max(q, motion_bounds(-d[0], -d[1], -d[2], d[0], d[1], d[2], wp.length(d - c), wp.length(wp.vec3(v[k]))))
         i += wp.block_dim()
-    l, h, r, sp = block_motion_bounds(l, h, r, sp)
+    q = block_motion_bounds(q)
     if lane == 0:
-        bounds[b] = motion_bounds(-l[0], -l[1], -l[2], h[0], h[1], h[2], r, sp)
+        bounds[b] = q
 
 
 @wp.kernel
@@ -394,22 +393,17 @@ def contact_rebuild_due(bounds: wp.array(dtype=motion_bounds), margin: wp.array(
     rebuild had no dt yet (margin < 0). The middle of the per-axis bounds becomes the next check's
     c (it follows a common translation). One block."""
     _b, lane = wp.tid()
-    l = wp.vec3(1.0e30, 1.0e30, 1.0e30)
-    h = -l
-    r = float(0.0)
-    sp = float(0.0)
+    q = no_motion_bounds()
     i = lane
     while i < bounds.shape[0]:
-        q = bounds[i]
-        l = wp.min(l, wp.vec3(-q[0], -q[1], -q[2]))
-        h = wp.max(h, wp.vec3(q[3], q[4], q[5]))
-        r = wp.max(r, q[6])
-        sp = wp.max(sp, q[7])
+        q = wp.max(q, bounds[i])
         i += wp.block_dim()
-    l, h, r, sp = block_motion_bounds(l, h, r, sp)
+    q = block_motion_bounds(q)
     if lane == 0:
+        l = wp.vec3(-q[0], -q[1], -q[2])
+        h = wp.vec3(q[3], q[4], q[5])
         mg = margin[0]
-        moved = wp.min(wp.length(h - l), 2.0 * r) + TRIGGER_LOOKAHEAD * dt[1] * wp.max(sp, v_prescribed)
+        moved = wp.min(wp.length(h - l), 2.0 * q[6]) + TRIGGER_LOOKAHEAD * dt[1] * wp.max(q[7], v_prescribed)
         due[0] = wp.where(mg < 0.0 or moved >= motion_margin(mg, hd_min), 1, 0)
         centre[0] = 0.5 * (l + h)
 
